@@ -1,0 +1,209 @@
+r"""Rotations and angle sequences: the one place for the conventions of [H79].
+
+Frames (see ``docs/theory.md``, "Frames and sign conventions")
+----------------------------------------------------------------
+* hub (rotating) frame ``n1, n2, n3``: ``n1`` radially outward, ``n2`` in the plane of
+  rotation toward the leading edge (the direction of rotation), ``n3 = n1 x n2`` along
+  the thrust; the rotor turns about ``+n3`` at ``Omega``.
+* A rotation matrix is named by the frames it links: ``C_hub_tip`` maps components in
+  the tip frame to components in the hub frame, ``v_hub = C_hub_tip @ v_tip``.
+* Lead ``zeta`` is positive about ``n3``, flap ``beta`` positive up (tip toward ``+n3``,
+  a rotation about ``-n2``), pitch ``theta`` positive nose up (leading edge toward
+  ``+n3``, a rotation about ``+n1``).
+
+The angle sequence of [H79] ("Generalized Forces"): ``zeta`` about ``n3``, then ``beta``
+about the lagged ``-y`` axis, then ``theta`` about the resulting ``x`` axis, so
+
+.. math:: C(\zeta, \beta, \theta) = R_3(\zeta)\, R_2(-\beta)\, R_1(\theta).
+
+The same sequence defines the built-in angles of the flexbeam relative to the hub
+(``zeta_f, beta_f, theta_f``) and of the blade relative to the flexbeam tip
+(``zeta_b, beta_b, theta_b``).
+
+All functions accept real or complex arguments (complex-step differentiation passes
+through them) and work on scalars; nothing here allocates more than a 3x3 array.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "angles_from_rotation",
+    "angular_velocity_matrix",
+    "rot1",
+    "rot2",
+    "rot3",
+    "rotation_from_angles",
+    "rotation_from_vector",
+    "skew",
+    "unskew",
+    "vector_from_rotation",
+]
+
+Array = NDArray[np.generic]
+
+
+def rot1(a: complex) -> Array:
+    """Return the active rotation by ``a`` [rad] about axis 1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(rot1(np.pi / 2) @ [0.0, 1.0, 0.0], 12).tolist()
+    [0.0, 0.0, 1.0]
+    """
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0 * c, 0.0 * c], [0.0 * c, c, -s], [0.0 * c, s, c]])
+
+
+def rot2(a: complex) -> Array:
+    """Return the active rotation by ``a`` [rad] about axis 2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(rot2(np.pi / 2) @ [0.0, 0.0, 1.0], 12).tolist()
+    [1.0, 0.0, 0.0]
+    """
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0.0 * c, s], [0.0 * c, 1.0, 0.0 * c], [-s, 0.0 * c, c]])
+
+
+def rot3(a: complex) -> Array:
+    """Return the active rotation by ``a`` [rad] about axis 3.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(rot3(np.pi / 2) @ [1.0, 0.0, 0.0], 12).tolist()
+    [0.0, 1.0, 0.0]
+    """
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0 * c], [s, c, 0.0 * c], [0.0 * c, 0.0 * c, 1.0]])
+
+
+def rotation_from_angles(zeta: complex, beta: complex, theta: complex) -> Array:
+    r"""Return :math:`C = R_3(\zeta) R_2(-\beta) R_1(\theta)`, the [H79] lead-flap-pitch sequence.
+
+    Parameters
+    ----------
+    zeta
+        Lead angle, positive about ``n3`` [rad].
+    beta
+        Flap angle, positive up [rad].
+    theta
+        Pitch angle, positive nose up [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        Rotation mapping components in the rotated frame to the reference frame [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> C = rotation_from_angles(0.0, 0.1, 0.0)   # flap up: the x axis tilts toward +n3
+    >>> bool(C[2, 0] > 0)
+    True
+    """
+    return rot3(zeta) @ rot2(-beta) @ rot1(theta)
+
+
+def angles_from_rotation(C: ArrayLike) -> tuple[float, float, float]:
+    r"""Return ``(zeta, beta, theta)`` [rad] with ``rotation_from_angles(zeta, beta, theta) == C``.
+
+    Notes
+    -----
+    From :math:`C e_1 = (\cos\zeta\cos\beta, \sin\zeta\cos\beta, \sin\beta)` and
+    :math:`C_{32} = \cos\beta\sin\theta`, :math:`C_{33} = \cos\beta\cos\theta`; unique for
+    :math:`|\beta| < \pi/2`.
+
+    Examples
+    --------
+    >>> [round(a, 12) for a in angles_from_rotation(rotation_from_angles(0.2, -0.3, 0.4))]
+    [0.2, -0.3, 0.4]
+    """
+    C = np.asarray(C, dtype=float)
+    beta = float(np.arcsin(np.clip(C[2, 0], -1.0, 1.0)))
+    zeta = float(np.arctan2(C[1, 0], C[0, 0]))
+    theta = float(np.arctan2(C[2, 1], C[2, 2]))
+    return zeta, beta, theta
+
+
+def angular_velocity_matrix(zeta: complex, beta: complex, theta: complex) -> Array:
+    r"""Return ``H`` with ``omega = H @ (zeta_dot, beta_dot, theta_dot)`` for the [H79] sequence.
+
+    ``omega`` is the angular velocity of the rotated frame relative to the reference
+    frame, in reference components, so that :math:`\dot C = [\omega]_\times C` and a small
+    change of the angles rotates the frame by :math:`\delta\phi = H\,\delta(\zeta,\beta,\theta)`.
+
+    Notes
+    -----
+    .. math:: \omega = \dot\zeta\, n_3 - \dot\beta\, R_3(\zeta) n_2
+              + \dot\theta\, R_3(\zeta) R_2(-\beta) n_1
+    """
+    cz, sz = np.cos(zeta), np.sin(zeta)
+    cb, sb = np.cos(beta), np.sin(beta)
+    zero = 0.0 * cz
+    col_zeta = np.array([zero, zero, 1.0 + zero])
+    col_beta = np.array([sz, -cz, zero])
+    col_theta = np.array([cz * cb, sz * cb, sb])
+    return np.stack([col_zeta, col_beta, col_theta], axis=1) + 0.0 * theta
+
+
+def skew(v: ArrayLike) -> Array:
+    """Return the cross-product matrix ``[v]x`` with ``skew(v) @ w == cross(v, w)``."""
+    v = np.asarray(v)
+    zero = 0.0 * v[0]
+    return np.array([[zero, -v[2], v[1]], [v[2], zero, -v[0]], [-v[1], v[0], zero]])
+
+
+def unskew(S: ArrayLike) -> Array:
+    """Return ``v`` from its cross-product matrix (the antisymmetric part of ``S``)."""
+    S = np.asarray(S)
+    return 0.5 * np.array([S[2, 1] - S[1, 2], S[0, 2] - S[2, 0], S[1, 0] - S[0, 1]])
+
+
+def rotation_from_vector(phi: ArrayLike) -> Array:
+    r"""Return :math:`\exp([\phi]_\times)`, the rotation by ``|phi|`` [rad] about ``phi``.
+
+    Notes
+    -----
+    Rodrigues' formula with the series near :math:`\phi = 0`, so the result is smooth
+    (and complex-step differentiable) through zero.
+    """
+    phi = np.asarray(phi)
+    t2 = phi @ phi
+    if abs(t2) < 1e-8:
+        a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0
+        b = 0.5 - t2 / 24.0 + t2 * t2 / 720.0
+    else:
+        t = np.sqrt(t2)
+        a = np.sin(t) / t
+        b = (1.0 - np.cos(t)) / t2
+    S = skew(phi)
+    return np.eye(3) + a * S + b * (S @ S)
+
+
+def vector_from_rotation(C: ArrayLike) -> Array:
+    r"""Return the rotation vector ``phi`` with ``rotation_from_vector(phi) == C``, ``|phi| <= pi``.
+
+    Notes
+    -----
+    Near :math:`|\phi| = \pi` the axis is taken from the symmetric part of ``C``.
+    """
+    C = np.asarray(C, dtype=float)
+    cos_t = np.clip(0.5 * (np.trace(C) - 1.0), -1.0, 1.0)
+    t = float(np.arccos(cos_t))
+    if t < 1e-6:
+        return unskew(C) * (1.0 + t * t / 6.0)
+    if np.pi - t > 1e-6:
+        return unskew(C) * (t / np.sin(t))
+    B = 0.5 * (C + np.eye(3))
+    k = int(np.argmax(np.diag(B)))
+    axis = B[:, k] / np.sqrt(B[k, k])
+    if unskew(C) @ axis < 0.0:
+        axis = -axis
+    return t * axis
