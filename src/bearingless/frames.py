@@ -21,10 +21,14 @@ The same sequence defines the built-in angles of the flexbeam relative to the hu
 (``zeta_b, beta_b, theta_b``).
 
 All functions accept real or complex arguments (complex-step differentiation passes
-through them) and work on scalars; nothing here allocates more than a 3x3 array.
+through them). The elementary rotations, :func:`rotation_from_angles`,
+:func:`angular_velocity_matrix` and :func:`skew` broadcast over leading axes (a batch of
+angles gives a batch of ``(..., 3, 3)`` matrices); the inverse maps take one matrix.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -42,11 +46,17 @@ __all__ = [
     "vector_from_rotation",
 ]
 
-Array = NDArray[np.generic]
+Array = NDArray[Any]
 
 
-def rot1(a: complex) -> Array:
-    """Return the active rotation by ``a`` [rad] about axis 1.
+def _stack33(rows: list[list[Any]]) -> Array:
+    """Stack nine broadcastable entries into an array of shape ``(..., 3, 3)``."""
+    entries = np.broadcast_arrays(*[np.asarray(e) for row in rows for e in row])
+    return np.stack(entries, axis=-1).reshape((*entries[0].shape, 3, 3))
+
+
+def rot1(a: ArrayLike) -> Array:
+    """Return the active rotation by ``a`` [rad] about axis 1, shape ``(..., 3, 3)``.
 
     Examples
     --------
@@ -55,11 +65,12 @@ def rot1(a: complex) -> Array:
     [0.0, 0.0, 1.0]
     """
     c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0 * c, 0.0 * c], [0.0 * c, c, -s], [0.0 * c, s, c]])
+    o, z = np.ones_like(c), np.zeros_like(c)
+    return _stack33([[o, z, z], [z, c, -s], [z, s, c]])
 
 
-def rot2(a: complex) -> Array:
-    """Return the active rotation by ``a`` [rad] about axis 2.
+def rot2(a: ArrayLike) -> Array:
+    """Return the active rotation by ``a`` [rad] about axis 2, shape ``(..., 3, 3)``.
 
     Examples
     --------
@@ -68,11 +79,12 @@ def rot2(a: complex) -> Array:
     [1.0, 0.0, 0.0]
     """
     c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0.0 * c, s], [0.0 * c, 1.0, 0.0 * c], [-s, 0.0 * c, c]])
+    o, z = np.ones_like(c), np.zeros_like(c)
+    return _stack33([[c, z, s], [z, o, z], [-s, z, c]])
 
 
-def rot3(a: complex) -> Array:
-    """Return the active rotation by ``a`` [rad] about axis 3.
+def rot3(a: ArrayLike) -> Array:
+    """Return the active rotation by ``a`` [rad] about axis 3, shape ``(..., 3, 3)``.
 
     Examples
     --------
@@ -81,7 +93,8 @@ def rot3(a: complex) -> Array:
     [0.0, 1.0, 0.0]
     """
     c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0 * c], [s, c, 0.0 * c], [0.0 * c, 0.0 * c, 1.0]])
+    o, z = np.ones_like(c), np.zeros_like(c)
+    return _stack33([[c, -s, z], [s, c, z], [z, z, o]])
 
 
 def rotation_from_angles(zeta: complex, beta: complex, theta: complex) -> Array:
@@ -132,12 +145,13 @@ def angles_from_rotation(C: ArrayLike) -> tuple[float, float, float]:
     return zeta, beta, theta
 
 
-def angular_velocity_matrix(zeta: complex, beta: complex, theta: complex) -> Array:
+def angular_velocity_matrix(zeta: ArrayLike, beta: ArrayLike, theta: ArrayLike) -> Array:
     r"""Return ``H`` with ``omega = H @ (zeta_dot, beta_dot, theta_dot)`` for the [H79] sequence.
 
     ``omega`` is the angular velocity of the rotated frame relative to the reference
     frame, in reference components, so that :math:`\dot C = [\omega]_\times C` and a small
     change of the angles rotates the frame by :math:`\delta\phi = H\,\delta(\zeta,\beta,\theta)`.
+    Broadcasts over leading axes: shape ``(..., 3, 3)``; ``theta`` does not enter.
 
     Notes
     -----
@@ -146,18 +160,21 @@ def angular_velocity_matrix(zeta: complex, beta: complex, theta: complex) -> Arr
     """
     cz, sz = np.cos(zeta), np.sin(zeta)
     cb, sb = np.cos(beta), np.sin(beta)
-    zero = 0.0 * cz
-    col_zeta = np.array([zero, zero, 1.0 + zero])
-    col_beta = np.array([sz, -cz, zero])
-    col_theta = np.array([cz * cb, sz * cb, sb])
-    return np.stack([col_zeta, col_beta, col_theta], axis=1) + 0.0 * theta
+    cz, sz, cb, sb = np.broadcast_arrays(cz, sz, cb, sb)
+    o, z = np.ones_like(cz), np.zeros_like(cz)
+    del theta
+    return _stack33([[z, sz, cz * cb], [z, -cz, sz * cb], [o, z, sb]])
 
 
 def skew(v: ArrayLike) -> Array:
-    """Return the cross-product matrix ``[v]x`` with ``skew(v) @ w == cross(v, w)``."""
+    """Return the cross-product matrix ``[v]x`` with ``skew(v) @ w == cross(v, w)``.
+
+    ``v`` has shape ``(..., 3)``; the result ``(..., 3, 3)``.
+    """
     v = np.asarray(v)
-    zero = 0.0 * v[0]
-    return np.array([[zero, -v[2], v[1]], [v[2], zero, -v[0]], [-v[1], v[0], zero]])
+    x, y, w = v[..., 0], v[..., 1], v[..., 2]
+    z = np.zeros_like(x)
+    return _stack33([[z, -w, y], [w, z, -x], [-y, x, z]])
 
 
 def unskew(S: ArrayLike) -> Array:
@@ -184,7 +201,8 @@ def rotation_from_vector(phi: ArrayLike) -> Array:
         a = np.sin(t) / t
         b = (1.0 - np.cos(t)) / t2
     S = skew(phi)
-    return np.eye(3) + a * S + b * (S @ S)
+    out: Array = np.eye(3) + a * S + b * (S @ S)
+    return out
 
 
 def vector_from_rotation(C: ArrayLike) -> Array:
@@ -198,12 +216,15 @@ def vector_from_rotation(C: ArrayLike) -> Array:
     cos_t = np.clip(0.5 * (np.trace(C) - 1.0), -1.0, 1.0)
     t = float(np.arccos(cos_t))
     if t < 1e-6:
-        return unskew(C) * (1.0 + t * t / 6.0)
+        small: Array = unskew(C) * (1.0 + t * t / 6.0)
+        return small
     if np.pi - t > 1e-6:
-        return unskew(C) * (t / np.sin(t))
+        regular: Array = unskew(C) * (t / np.sin(t))
+        return regular
     B = 0.5 * (C + np.eye(3))
     k = int(np.argmax(np.diag(B)))
     axis = B[:, k] / np.sqrt(B[k, k])
     if unskew(C) @ axis < 0.0:
         axis = -axis
-    return t * axis
+    near_pi: Array = t * axis
+    return near_pi
