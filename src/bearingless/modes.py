@@ -1,0 +1,577 @@
+r"""Eigen-analysis of linear systems: eigenvalues, damping, participation and labels.
+
+The linearized perturbation equations of [H79] (Eq. (6)) are
+
+.. math:: M \ddot q + C \dot q + K q = 0,
+
+solved "as a conventional eigenvalue problem" in first-order form. This module turns
+the eigen-solution into :class:`Modes`: one entry per complex-conjugate pair of
+eigenvalues (the one with ``omega > 0``) and one per real eigenvalue, sorted by
+``omega`` and then ``sigma``, each with its decay rate, frequency, damping ratio,
+participation of the named degrees of freedom and a physical label.
+
+Sign convention ([H79], "Numerical Results and Discussion"): an eigenvalue is
+``s = -sigma + i omega`` [1/s]; the mode is stable for ``sigma > 0``.
+
+The same records serve the Floquet analysis (:mod:`bearingless.floquet`), which
+builds them with :func:`modes_from_eigenvectors`.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import BearinglessError
+
+__all__ = [
+    "Mode",
+    "Modes",
+    "first_order_form",
+    "first_order_modes",
+    "modes_from_eigenvectors",
+    "second_order_modes",
+    "state_matrix",
+]
+
+FloatArray = NDArray[np.float64]
+ComplexArray = NDArray[np.complex128]
+
+#: Smallest reciprocal condition number accepted for a mass matrix (or ``E``) [-].
+#: Below it the inverse carries no correct digits of the largest eigenvalues.
+RCOND_MIN = 1e-12
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Mode:
+    """One mode of a linear system: an eigenvalue ``s = -sigma + i omega``.
+
+    Attributes
+    ----------
+    label
+        Physical name (``"lag"``, ``"lag 2"``, ``"body X"``), see :class:`Modes`.
+    sigma
+        Decay rate, ``-Re(s)`` [1/s]; positive is stable.
+    omega
+        Damped frequency, ``Im(s) >= 0`` [rad/s].
+    damping_ratio
+        ``sigma / |s|`` [-]; ``+-1`` for a real root, 0 for ``s = 0``.
+    frequency_per_rev
+        ``omega / Omega`` [-], or ``None`` without a rotor speed.
+    participation
+        Fraction of the weighted displacement content in each degree of freedom,
+        summing to 1 (see :class:`Modes`).
+    vector
+        Displacement part of the eigenvector [per unit of each coordinate],
+        normalized to unit weighted norm, the largest entry real and positive.
+    """
+
+    label: str
+    sigma: float
+    omega: float
+    damping_ratio: float
+    frequency_per_rev: float | None
+    participation: Mapping[str, float]
+    vector: ComplexArray
+
+    @property
+    def eigenvalue(self) -> complex:
+        """Return ``s = -sigma + i omega`` [1/s]."""
+        return complex(-self.sigma, self.omega)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the JSON record of the mode (no eigenvector).
+
+        Keys: ``label, sigma, omega, damping_ratio, frequency_per_rev, participation``.
+        """
+        return {
+            "label": self.label,
+            "sigma": float(self.sigma),
+            "omega": float(self.omega),
+            "damping_ratio": float(self.damping_ratio),
+            "frequency_per_rev": (
+                None if self.frequency_per_rev is None else float(self.frequency_per_rev)
+            ),
+            "participation": {k: float(v) for k, v in self.participation.items()},
+        }
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Modes:
+    r"""Modes of a linear system, sorted by frequency and then decay rate.
+
+    Attributes
+    ----------
+    eigenvalues
+        ``s_j = -sigma_j + i omega_j`` [1/s], shape ``(n_modes,)``, ``omega_j >= 0``.
+    vectors
+        Displacement parts of the eigenvectors, shape ``(n_dof, n_modes)``,
+        normalized so that ``sum_i w_i |v_ij|^2 = 1``.
+    participation
+        Shape ``(n_modes, n_dof)``, rows summing to 1.
+    dof_names
+        Names of the displacement coordinates, in the order of ``vectors``.
+    weights
+        ``w_i`` [kg or kg m^2, per the coordinate], the weights of the participation.
+    labels
+        Physical label of each mode.
+    rotor_speed
+        ``Omega`` [rad/s] for ``frequency_per_rev``, or ``None``.
+
+    Notes
+    -----
+    The participation of coordinate ``i`` in mode ``j`` is
+
+    .. math:: p_{ij} = \frac{w_i |v_{ij}|^2}{\sum_k w_k |v_{kj}|^2},
+
+    with ``v`` the displacement part of the eigenvector and ``w_i = M_ii`` by default:
+    ``w_i |v_i|^2`` has the units of kinetic energy per ``omega^2`` for every kind of
+    coordinate (translation in m with a mass in kg, rotation in rad with an inertia
+    in kg m^2), so fractions of different kinds add up meaningfully. Rescaling a
+    coordinate, ``q_i = a q'_i`` with its equation (Lagrange's equations transform by
+    congruence, ``M' = D M D``), leaves ``p`` unchanged.
+
+    A mode's label is the caller's physical name of its dominant coordinate
+    (largest ``p_ij``), or the coordinate name itself when the mapping has none.
+    When several modes get the same label, the second and later in frequency order
+    get the suffixes `` 2``, `` 3``, ...; a unique label carries no suffix.
+    """
+
+    eigenvalues: ComplexArray
+    vectors: ComplexArray
+    participation: FloatArray
+    dof_names: tuple[str, ...]
+    weights: FloatArray
+    labels: tuple[str, ...]
+    rotor_speed: float | None = None
+
+    @property
+    def sigma(self) -> FloatArray:
+        """Decay rates ``-Re(s)`` [1/s]."""
+        return np.asarray(-self.eigenvalues.real, dtype=np.float64)
+
+    @property
+    def omega(self) -> FloatArray:
+        """Damped frequencies ``Im(s)`` [rad/s]."""
+        return np.asarray(self.eigenvalues.imag, dtype=np.float64)
+
+    @property
+    def damping_ratio(self) -> FloatArray:
+        """``sigma / |s|`` [-], 0 where ``s = 0``."""
+        mag = np.abs(self.eigenvalues)
+        safe = np.where(mag > 0.0, mag, 1.0)
+        return np.asarray(np.where(mag > 0.0, self.sigma / safe, 0.0), dtype=np.float64)
+
+    @property
+    def frequency_per_rev(self) -> FloatArray | None:
+        """``omega / Omega`` [-], or ``None`` without a rotor speed."""
+        if self.rotor_speed is None:
+            return None
+        return np.asarray(self.omega / self.rotor_speed, dtype=np.float64)
+
+    def __len__(self) -> int:
+        return int(self.eigenvalues.size)
+
+    def __getitem__(self, j: int) -> Mode:
+        n = len(self)
+        if not -n <= j < n:
+            raise IndexError(f"mode index {j} out of range for {n} modes")
+        s = complex(self.eigenvalues[j])
+        ratio = self.damping_ratio[j]
+        fpr = self.frequency_per_rev
+        return Mode(
+            label=self.labels[j],
+            sigma=-s.real,
+            omega=s.imag,
+            damping_ratio=float(ratio),
+            frequency_per_rev=None if fpr is None else float(fpr[j]),
+            participation=dict(zip(self.dof_names, self.participation[j].tolist(), strict=True)),
+            vector=self.vectors[:, j].copy(),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return ``{"rotor_speed", "dof_names", "modes": [Mode.to_dict(), ...]}``."""
+        return {
+            "rotor_speed": None if self.rotor_speed is None else float(self.rotor_speed),
+            "dof_names": list(self.dof_names),
+            "modes": [self[j].to_dict() for j in range(len(self))],
+        }
+
+    def take(self, indices: Sequence[int] | NDArray[np.intp]) -> Modes:
+        """Return a new :class:`Modes` with the modes ``indices``, in that order.
+
+        Labels are kept as they are (no renumbering), so a tracked sweep keeps names.
+        """
+        idx = np.asarray(indices, dtype=np.intp)
+        return Modes(
+            eigenvalues=_frozen(self.eigenvalues[idx]),
+            vectors=_frozen(self.vectors[:, idx]),
+            participation=_frozen(self.participation[idx]),
+            dof_names=self.dof_names,
+            weights=self.weights,
+            labels=tuple(self.labels[i] for i in idx.tolist()),
+            rotor_speed=self.rotor_speed,
+        )
+
+
+def _frozen(a: NDArray[Any]) -> NDArray[Any]:
+    out = np.array(a, copy=True)
+    out.setflags(write=False)
+    return out
+
+
+def _square(name: str, a: ArrayLike, n: int | None = None) -> FloatArray:
+    arr = np.asarray(a)
+    if np.iscomplexobj(arr):
+        raise BearinglessError(f"{name}: must be real, got dtype {arr.dtype}")
+    arr = np.asarray(arr, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[0] != arr.shape[1]:
+        raise BearinglessError(f"{name}: must be a square matrix, got shape {arr.shape}")
+    if n is not None and arr.shape[0] != n:
+        raise BearinglessError(f"{name}: must be {n} x {n}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise BearinglessError(f"{name}: has non-finite entries")
+    return arr
+
+
+def _require_nonsingular(name: str, a: FloatArray) -> None:
+    if a.size == 0:
+        return
+    sv = np.linalg.svd(a, compute_uv=False)
+    rcond = sv[-1] / sv[0] if sv[0] > 0.0 else 0.0
+    if rcond < RCOND_MIN:
+        raise BearinglessError(
+            f"{name} is singular: reciprocal condition number {rcond:.3g} < {RCOND_MIN:g}; "
+            "every degree of freedom needs inertia (a massless coordinate must be "
+            "condensed out or written as a first-order state)"
+        )
+
+
+def first_order_form(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    r"""Return ``(A, E)`` of the first-order form ``E x' = A x`` with ``x = [q, q']``.
+
+    Parameters
+    ----------
+    M, C, K
+        Mass [kg, kg m^2], damping [N s/m, N m s/rad] and stiffness [N/m, N m/rad]
+        matrices, ``n x n``.
+
+    Returns
+    -------
+    A, E
+        ``2n x 2n`` matrices [1 and 1/s scaled as M, C, K].
+
+    Notes
+    -----
+    .. math::
+
+        \begin{bmatrix} I & 0 \\ 0 & M \end{bmatrix} \dot x =
+        \begin{bmatrix} 0 & I \\ -K & -C \end{bmatrix} x
+
+    Extra first-order states (inflow, elastomer internal variables) are appended by
+    bordering ``A`` and ``E``; :func:`first_order_modes` then takes the positions of
+    the displacements in the state vector. Unlike :func:`state_matrix`, no inverse of
+    ``M`` is formed.
+    """
+    M_ = _square("M", M)
+    n = M_.shape[0]
+    C_ = _square("C", C, n)
+    K_ = _square("K", K, n)
+    eye = np.eye(n)
+    zero = np.zeros((n, n))
+    A = np.block([[zero, eye], [-K_, -C_]])
+    E = np.block([[eye, zero], [zero, M_]])
+    return A, E
+
+
+def state_matrix(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> FloatArray:
+    r"""Return the state matrix ``A`` of ``x' = A x`` with ``x = [q, q']`` [1/s scaled].
+
+    Parameters
+    ----------
+    M, C, K
+        Mass, damping and stiffness matrices, ``n x n``; ``M`` nonsingular.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``2n x 2n``.
+
+    Raises
+    ------
+    BearinglessError
+        If ``M`` is singular (reciprocal condition number below ``RCOND_MIN``).
+
+    Notes
+    -----
+    .. math:: A = \begin{bmatrix} 0 & I \\ -M^{-1} K & -M^{-1} C \end{bmatrix}
+
+    Examples
+    --------
+    >>> state_matrix([[2.0]], [[0.0]], [[8.0]]).tolist()
+    [[0.0, 1.0], [-4.0, -0.0]]
+    """
+    M_ = _square("M", M)
+    n = M_.shape[0]
+    C_ = _square("C", C, n)
+    K_ = _square("K", K, n)
+    _require_nonsingular("M", M_)
+    lu = scipy.linalg.lu_factor(M_)
+    return np.block(
+        [
+            [np.zeros((n, n)), np.eye(n)],
+            [-scipy.linalg.lu_solve(lu, K_), -scipy.linalg.lu_solve(lu, C_)],
+        ]
+    )
+
+
+def second_order_modes(
+    M: ArrayLike,
+    C: ArrayLike,
+    K: ArrayLike,
+    dof_names: Sequence[str],
+    *,
+    labels: Mapping[str, str] | None = None,
+    rotor_speed: float | None = None,
+    weights: ArrayLike | None = None,
+) -> Modes:
+    r"""Return the modes of ``M q'' + C q' + K q = 0``.
+
+    Parameters
+    ----------
+    M, C, K
+        Mass, damping and stiffness matrices, ``n x n``, real; ``M`` nonsingular
+        (not necessarily symmetric: fixed-frame matrices are not).
+    dof_names
+        Name of each coordinate of ``q`` (``"zeta_1c"``, ``"X"``), ``n`` distinct.
+    labels
+        Physical label of each coordinate name (``{"zeta_1c": "lag"}``); a name
+        missing from the mapping labels by itself.
+    rotor_speed
+        ``Omega`` [rad/s] for ``frequency_per_rev``.
+    weights
+        Participation weights [kg, kg m^2]; default ``diag(M)``, which must then be
+        positive.
+
+    Returns
+    -------
+    Modes
+        ``n_pairs + n_real`` modes, where ``2 n_pairs + n_real = 2 n``.
+
+    Raises
+    ------
+    BearinglessError
+        If a matrix is not real, square and finite, if ``M`` is singular, or if a
+        weight is not positive.
+
+    Notes
+    -----
+    The eigenvalues of the first-order form (:func:`first_order_form`) are found
+    by the QZ algorithm (LAPACK ``dggev``), which returns complex eigenvalues of a real
+    pencil in exactly conjugate pairs and real ones with zero imaginary part; the
+    pair member with ``omega > 0`` represents the pair. See :class:`Modes` for the
+    participation and the labels.
+
+    Examples
+    --------
+    >>> m = second_order_modes([[1.0]], [[0.2]], [[4.0]], ["x"])
+    >>> round(m[0].omega**2 + m[0].sigma**2, 12)  # |s| = 2 rad/s
+    4.0
+    """
+    M_ = _square("M", M)
+    n = M_.shape[0]
+    _require_nonsingular("M", M_)
+    A, E = first_order_form(M_, C, K)
+    w = np.diag(M_).copy() if weights is None else weights
+    return first_order_modes(
+        A,
+        E=E,
+        displacement=np.arange(n),
+        dof_names=dof_names,
+        weights=w,
+        labels=labels,
+        rotor_speed=rotor_speed,
+    )
+
+
+def first_order_modes(
+    A: ArrayLike,
+    *,
+    displacement: Sequence[int] | NDArray[np.integer[Any]],
+    dof_names: Sequence[str],
+    weights: ArrayLike,
+    E: ArrayLike | None = None,
+    labels: Mapping[str, str] | None = None,
+    rotor_speed: float | None = None,
+) -> Modes:
+    r"""Return the modes of ``E x' = A x`` (``E = I`` by default).
+
+    Parameters
+    ----------
+    A
+        State matrix, ``N x N``, real [1/s when ``E = I``].
+    displacement
+        Position in ``x`` of each named displacement coordinate (the dof map);
+        the other states (velocities, aerodynamic states) carry no participation.
+    dof_names
+        Names of the displacement coordinates, one per entry of ``displacement``.
+    weights
+        Participation weights of the displacement coordinates [kg, kg m^2], positive.
+    E
+        Left-hand matrix, ``N x N``, nonsingular; ``None`` for the identity.
+    labels
+        Physical label of each coordinate name; see :func:`second_order_modes`.
+    rotor_speed
+        ``Omega`` [rad/s] for ``frequency_per_rev``.
+
+    Returns
+    -------
+    Modes
+        One mode per conjugate pair and per real eigenvalue.
+
+    Raises
+    ------
+    BearinglessError
+        On bad shapes, complex input, a singular ``E``, duplicate names or
+        non-positive weights.
+
+    Notes
+    -----
+    A mode whose eigenvector has no displacement content (an aerodynamic or
+    other internal state alone) has zero participation and the label ``"state"``.
+    """
+    A_ = _square("A", A)
+    N = A_.shape[0]
+    if E is None:
+        s, V = np.linalg.eig(A_)
+    else:
+        E_ = _square("E", E, N)
+        _require_nonsingular("E", E_)
+        s, V = scipy.linalg.eig(A_, E_)
+    disp = np.asarray(displacement, dtype=np.intp)
+    if disp.ndim != 1 or np.any(disp < 0) or np.any(disp >= N):
+        raise BearinglessError(f"displacement = {disp.tolist()}: must be state indices in [0, {N})")
+    keep = np.flatnonzero(s.imag >= 0.0)
+    return modes_from_eigenvectors(
+        s[keep],
+        V[np.ix_(disp, keep)],
+        dof_names=dof_names,
+        weights=weights,
+        labels=labels,
+        rotor_speed=rotor_speed,
+    )
+
+
+def modes_from_eigenvectors(
+    eigenvalues: ArrayLike,
+    vectors: ArrayLike,
+    *,
+    dof_names: Sequence[str],
+    weights: ArrayLike,
+    labels: Mapping[str, str] | None = None,
+    rotor_speed: float | None = None,
+) -> Modes:
+    """Build :class:`Modes` from representative eigenvalues and displacement vectors.
+
+    Parameters
+    ----------
+    eigenvalues
+        ``s_j`` [1/s], one per mode (the ``omega >= 0`` member of each conjugate
+        pair, and the real roots); a negative ``Im(s)`` is folded onto its conjugate.
+    vectors
+        Displacement parts of the eigenvectors, shape ``(n_dof, n_modes)``.
+    dof_names
+        Names of the ``n_dof`` coordinates, distinct.
+    weights
+        Participation weights [kg, kg m^2], positive, shape ``(n_dof,)``.
+    labels
+        Physical label of each coordinate name.
+    rotor_speed
+        ``Omega`` [rad/s], positive, or ``None``.
+
+    Returns
+    -------
+    Modes
+        Sorted by ``omega``, then ``sigma``; vectors normalized and phased.
+
+    Raises
+    ------
+    BearinglessError
+        On inconsistent shapes, duplicate names, non-positive weights or rotor speed.
+    """
+    s = np.asarray(eigenvalues, dtype=np.complex128).ravel()
+    V = np.asarray(vectors, dtype=np.complex128)
+    names = tuple(dof_names)
+    n_dof = len(names)
+    if V.ndim != 2 or V.shape != (n_dof, s.size):
+        raise BearinglessError(
+            f"vectors: shape {V.shape} does not match {n_dof} dof names x {s.size} eigenvalues"
+        )
+    dup = [k for k, c in Counter(names).items() if c > 1]
+    if dup:
+        raise BearinglessError(f"dof_names: duplicate names {dup}")
+    w = np.asarray(weights, dtype=np.float64).ravel()
+    if w.shape != (n_dof,):
+        raise BearinglessError(f"weights: shape {w.shape}, expected ({n_dof},)")
+    bad = [names[i] for i in np.flatnonzero(~(w > 0.0)).tolist()]
+    if bad:
+        raise BearinglessError(
+            f"weights: must be > 0 (kg or kg m^2), got {w[~(w > 0.0)].tolist()} for {bad}"
+        )
+    if rotor_speed is not None and not rotor_speed > 0.0:
+        raise BearinglessError(f"rotor_speed = {rotor_speed} rad/s: must be > 0")
+
+    flip = s.imag < 0.0
+    s = np.where(flip, s.conj(), s)
+    V = np.where(flip[None, :], V.conj(), V)
+    order = np.lexsort((-s.real, s.imag))
+    s = s[order]
+    V = V[:, order]
+
+    # Normalize to unit weighted norm; the largest weighted entry real and positive.
+    energy = w[:, None] * np.abs(V) ** 2
+    total = energy.sum(axis=0)
+    has_disp = total > 0.0
+    part = np.zeros((s.size, n_dof))
+    if n_dof:
+        peak = V[np.argmax(energy, axis=0), np.arange(s.size)]
+        phase = np.ones(s.size, dtype=np.complex128)
+        phase[has_disp] = peak[has_disp] / np.abs(peak[has_disp])
+        norm = np.sqrt(np.where(has_disp, total, 1.0))
+        V = V / (phase * norm)[None, :]
+        part[has_disp] = (energy[:, has_disp] / total[has_disp]).T
+
+    label_map = {} if labels is None else dict(labels)
+    raw: list[str] = []
+    for j in range(s.size):
+        if n_dof and has_disp[j]:
+            name = names[int(np.argmax(part[j]))]
+            raw.append(label_map.get(name, name))
+        else:
+            raw.append("state")
+    return Modes(
+        eigenvalues=_frozen(s),
+        vectors=_frozen(V),
+        participation=_frozen(part),
+        dof_names=names,
+        weights=_frozen(w),
+        labels=_number_duplicates(raw),
+        rotor_speed=None if rotor_speed is None else float(rotor_speed),
+    )
+
+
+def _number_duplicates(raw: Sequence[str]) -> tuple[str, ...]:
+    """Suffix the second and later occurrences of a label: lag, lag 2, lag 3."""
+    counts = Counter(raw)
+    seen: Counter[str] = Counter()
+    out = []
+    for lab in raw:
+        seen[lab] += 1
+        out.append(lab if counts[lab] == 1 or seen[lab] == 1 else f"{lab} {seen[lab]}")
+    return tuple(out)

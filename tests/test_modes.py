@@ -1,0 +1,258 @@
+"""Tests of bearingless.modes: eigenvalues, sorting, participation and labels."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from bearingless.errors import BearinglessError
+from bearingless.modes import (
+    first_order_form,
+    first_order_modes,
+    second_order_modes,
+    state_matrix,
+)
+
+
+def _random_system(rng: np.random.Generator, n: int) -> tuple[np.ndarray, ...]:
+    """SPD mass, general damping (with a gyroscopic part), SPD stiffness."""
+    a = rng.normal(size=(n, n))
+    M = a @ a.T + n * np.eye(n)
+    b = rng.normal(size=(n, n))
+    K = b @ b.T + np.eye(n)
+    g = rng.normal(size=(n, n))
+    C = 0.1 * np.eye(n) + 0.5 * (g - g.T) + 0.05 * rng.normal(size=(n, n))
+    return M, C, K
+
+
+@pytest.mark.parametrize(
+    ("m", "c", "k"),
+    [(1.0, 0.0, 4.0), (2.0, 0.3, 50.0), (1084.7, 4067.5, 2.5e5)],
+    ids=["undamped", "light", "hammond-like"],
+)
+def test_single_dof_closed_form(m: float, c: float, k: float) -> None:
+    # s = -c/(2m) +- i sqrt(k/m - (c/2m)^2): the underdamped oscillator
+    modes = second_order_modes([[m]], [[c]], [[k]], ["x"], rotor_speed=10.0)
+    assert len(modes) == 1
+    mode = modes[0]
+    omega_n = np.sqrt(k / m)
+    zeta = c / (2.0 * np.sqrt(k * m))
+    # 2x2 pencil solved by QZ: relative error a few eps of |s|
+    assert_allclose(mode.sigma, zeta * omega_n, rtol=1e-12, atol=1e-14 * omega_n)
+    assert_allclose(mode.omega, omega_n * np.sqrt(1.0 - zeta**2), rtol=1e-12)
+    assert_allclose(mode.damping_ratio, zeta, rtol=1e-12, atol=1e-15)
+    assert_allclose(mode.frequency_per_rev, mode.omega / 10.0, rtol=1e-15)
+    assert mode.participation == {"x": 1.0}
+    assert mode.label == "x"
+
+
+def test_gyroscopic_conservative_quartic() -> None:
+    # M q'' + G q' + K q = 0 with G skew: det = m1 m2 s^4 + (m1 k2 + m2 k1 + g^2) s^2 + k1 k2,
+    # so s = i omega with omega^2 = (B -+ sqrt(B^2 - 4 m1 m2 k1 k2)) / (2 m1 m2).
+    m1, m2, k1, k2, g = 2.0, 3.0, 5.0, 40.0, 7.0
+    M = np.diag([m1, m2])
+    G = np.array([[0.0, g], [-g, 0.0]])
+    K = np.diag([k1, k2])
+    modes = second_order_modes(M, G, K, ["a", "b"])
+    B = m1 * k2 + m2 * k1 + g**2
+    disc = np.sqrt(B**2 - 4.0 * m1 * m2 * k1 * k2)
+    omega = np.sqrt([(B - disc) / (2 * m1 * m2), (B + disc) / (2 * m1 * m2)])
+    assert_allclose(modes.omega, omega, rtol=1e-12)
+    # conservative: sigma = 0 up to round-off, a few eps times the largest |s| (~5 rad/s)
+    assert_allclose(modes.sigma, 0.0, atol=1e-13 * omega.max())
+    for j in range(2):
+        s = modes.eigenvalues[j]
+        residual = (M * s**2 + G * s + K) @ modes.vectors[:, j]
+        assert_allclose(residual, 0.0, atol=1e-12 * np.abs(K).max())
+
+
+def test_overdamped_real_roots_sorted_by_sigma() -> None:
+    # s = (-c +- sqrt(c^2 - 4 m k)) / (2 m): two real roots, omega = 0, sorted by sigma
+    m, c, k = 1.0, 5.0, 4.0
+    modes = second_order_modes([[m]], [[c]], [[k]], ["x"], labels={"x": "lag"})
+    assert len(modes) == 2
+    assert_allclose(modes.omega, 0.0, atol=0.0)
+    assert_allclose(modes.sigma, [1.0, 4.0], rtol=1e-13)
+    assert_allclose(modes.damping_ratio, [1.0, 1.0], rtol=1e-15)
+    assert modes.labels == ("lag", "lag 2")
+
+
+def test_rigid_body_root_has_zero_damping_ratio() -> None:
+    # a free mass: s = 0 (twice) and a spring-mass pair
+    M = np.diag([1.0, 1.0])
+    K = np.array([[0.0, 0.0], [0.0, 9.0]])
+    modes = second_order_modes(M, np.zeros((2, 2)), K, ["X", "x"])
+    assert np.all(np.isfinite(modes.damping_ratio))
+    zero = np.abs(modes.eigenvalues) < 1e-12
+    assert zero.sum() == 2
+    assert_allclose(modes.damping_ratio[zero], 0.0, atol=0.0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_sorting_count_and_participation(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    n = 6
+    M, C, K = _random_system(rng, n)
+    names = [f"q{i}" for i in range(n)]
+    modes = second_order_modes(M, C, K, names)
+    n_real = int(np.sum(modes.omega == 0.0))
+    assert 2 * (len(modes) - n_real) + n_real == 2 * n
+    om, sg = modes.omega, modes.sigma
+    assert np.all(np.diff(om) >= 0.0)
+    ties = np.diff(om) == 0.0
+    assert np.all(np.diff(sg)[ties] >= 0.0)
+    # rows sum to 1 (normalization: round-off only)
+    assert_allclose(modes.participation.sum(axis=1), 1.0, rtol=1e-14)
+    assert np.all(modes.participation >= 0.0)
+    for j in range(len(modes)):
+        s = modes.eigenvalues[j]
+        v = modes.vectors[:, j]
+        assert_allclose((M * s**2 + C * s + K) @ v, 0.0, atol=1e-10 * np.abs(K).max())
+        assert_allclose(np.sum(np.diag(M) * np.abs(v) ** 2), 1.0, rtol=1e-13)
+
+
+@pytest.mark.parametrize("seed", [10, 11, 12])
+def test_participation_invariant_to_coordinate_scaling(seed: int) -> None:
+    # q = D q': Lagrange's equations transform by congruence, M' = D M D (also C, K)
+    rng = np.random.default_rng(seed)
+    n = 5
+    M, C, K = _random_system(rng, n)
+    D = np.diag(10.0 ** rng.uniform(-1.5, 1.5, size=n))
+    names = [f"q{i}" for i in range(n)]
+    a = second_order_modes(M, C, K, names)
+    b = second_order_modes(D @ M @ D, D @ C @ D, D @ K @ D, names)
+    # the same eigenvalues; D spans 3 decades, so D M D is conditioned up to 1e6 worse
+    # than M and the 1e-15 round-off of QZ grows to ~1e-10
+    assert_allclose(b.eigenvalues, a.eigenvalues, rtol=1e-9)
+    assert_allclose(b.participation, a.participation, atol=1e-9)
+    assert a.labels == b.labels
+
+
+@pytest.mark.parametrize("seed", [20, 21, 22])
+def test_permutation_of_dofs_changes_nothing(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    n = 6
+    M, C, K = _random_system(rng, n)
+    names = [f"q{i}" for i in range(n)]
+    perm = rng.permutation(n)
+    P = np.eye(n)[:, perm]
+    a = second_order_modes(M, C, K, names)
+    b = second_order_modes(P.T @ M @ P, P.T @ C @ P, P.T @ K @ P, [names[i] for i in perm])
+    assert_allclose(b.eigenvalues, a.eigenvalues, rtol=1e-11)
+    for j in range(len(a)):
+        pa, pb = a[j].participation, b[j].participation
+        assert_allclose([pb[k] for k in names], [pa[k] for k in names], atol=1e-11)
+    assert a.labels == b.labels
+
+
+def test_labels_from_mapping_with_suffixes_only_when_needed() -> None:
+    # three uncoupled oscillators: lag at 1 and 3 rad/s, flap at 2 rad/s
+    M = np.eye(3)
+    K = np.diag([1.0, 4.0, 9.0])
+    modes = second_order_modes(
+        M, 0.01 * np.eye(3), K, ["zeta", "beta", "zeta2"],
+        labels={"zeta": "lag", "zeta2": "lag", "beta": "flap"},
+    )  # fmt: skip
+    assert modes.labels == ("lag", "flap", "lag 2")
+
+
+def test_to_dict_is_json_with_the_documented_keys() -> None:
+    modes = second_order_modes(np.eye(2), 0.1 * np.eye(2), np.diag([1.0, 2.0]), ["u", "w"])
+    d = json.loads(json.dumps(modes.to_dict()))
+    assert d["dof_names"] == ["u", "w"]
+    assert d["rotor_speed"] is None
+    assert set(d["modes"][0]) == {
+        "label", "sigma", "omega", "damping_ratio", "frequency_per_rev", "participation",
+    }  # fmt: skip
+    assert d["modes"][0]["frequency_per_rev"] is None
+
+
+def test_modes_are_immutable() -> None:
+    modes = second_order_modes([[1.0]], [[0.1]], [[1.0]], ["x"])
+    with pytest.raises(ValueError, match="read-only"):
+        modes.eigenvalues[0] = 0.0
+    with pytest.raises(AttributeError):
+        modes.labels = ("y",)  # type: ignore[misc]
+
+
+def test_index_out_of_range() -> None:
+    modes = second_order_modes([[1.0]], [[0.1]], [[1.0]], ["x"])
+    assert modes[-1].label == "x"
+    with pytest.raises(IndexError, match="out of range"):
+        modes[1]
+
+
+def test_singular_mass_is_rejected_by_name() -> None:
+    M = np.diag([1.0, 0.0])
+    with pytest.raises(BearinglessError, match=r"M is singular: reciprocal condition number"):
+        second_order_modes(M, np.zeros((2, 2)), np.eye(2), ["a", "b"])
+    with pytest.raises(BearinglessError, match=r"M is singular"):
+        state_matrix(M, np.zeros((2, 2)), np.eye(2))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"dof_names": ["a", "a"]}, r"dof_names: duplicate"),
+        ({"weights": [1.0, -1.0]}, r"weights: must be > 0"),
+        ({"rotor_speed": 0.0}, r"rotor_speed = 0.0 rad/s"),
+    ],
+    ids=["duplicate-names", "negative-weight", "zero-rotor-speed"],
+)
+def test_bad_arguments_are_named(kwargs: dict[str, object], match: str) -> None:
+    args: dict[str, object] = {"dof_names": ["a", "b"]}
+    args.update(kwargs)
+    with pytest.raises(BearinglessError, match=match):
+        second_order_modes(np.eye(2), np.zeros((2, 2)), np.eye(2), **args)  # type: ignore[arg-type]
+
+
+def test_complex_matrix_is_rejected() -> None:
+    with pytest.raises(BearinglessError, match=r"K: must be real"):
+        second_order_modes([[1.0]], [[0.0]], [[1.0 + 1j]], ["x"])
+
+
+def test_first_order_form_and_state_matrix_agree() -> None:
+    rng = np.random.default_rng(5)
+    M, C, K = _random_system(rng, 4)
+    A, E = first_order_form(M, C, K)
+    assert_allclose(np.linalg.solve(E, A), state_matrix(M, C, K), atol=1e-13)
+    names = list("abcd")
+    a = second_order_modes(M, C, K, names)
+    b = first_order_modes(
+        state_matrix(M, C, K), displacement=range(4), dof_names=names, weights=np.diag(M)
+    )
+    assert_allclose(b.eigenvalues, a.eigenvalues, rtol=1e-11)
+    assert_allclose(b.participation, a.participation, atol=1e-11)
+
+
+def test_extra_first_order_state_without_displacement() -> None:
+    # oscillator (omega = 2 rad/s) plus a decoupled first-order state x3' = -0.5 x3
+    A, E = first_order_form([[1.0]], [[0.0]], [[4.0]])
+    A = np.block([[A, np.zeros((2, 1))], [np.zeros((1, 2)), -0.5 * np.ones((1, 1))]])
+    E = np.block([[E, np.zeros((2, 1))], [np.zeros((1, 2)), np.ones((1, 1))]])
+    modes = first_order_modes(A, E=E, displacement=[0], dof_names=["x"], weights=[1.0])
+    assert len(modes) == 2
+    assert modes.labels == ("state", "x")
+    assert_allclose(modes.sigma[0], 0.5, rtol=1e-14)
+    assert_allclose(modes.participation[0], 0.0, atol=0.0)
+
+
+def test_take_reorders_without_renaming() -> None:
+    modes = second_order_modes(np.eye(2), np.zeros((2, 2)), np.diag([1.0, 4.0]), ["a", "b"])
+    swapped = modes.take([1, 0])
+    assert swapped.labels == ("b", "a")
+    assert_allclose(swapped.omega, [2.0, 1.0], rtol=1e-14)
+
+
+@pytest.mark.parametrize(
+    "module",
+    ["bearingless.modes"],
+)
+def test_linear_system_modules_do_not_import_matplotlib(module: str) -> None:
+    code = f"import sys, {module}; assert 'matplotlib' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], check=True)
