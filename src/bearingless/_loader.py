@@ -60,10 +60,14 @@ def _check_meta(raw: Any) -> dict[str, Any]:
         raise ConfigError(f"meta.description = {show(description)}: must be a one-line string")
     targets = raw.get("target_frequencies", {})
     if not isinstance(targets, Mapping):
-        raise ConfigError(f"meta.target_frequencies = {show(targets)}: must be a table "
-                          "{mode = frequency [1/rev]}")
-    checked = {str(k): POSITIVE.check(f"meta.target_frequencies.{k}", v, "1/rev")
-               for k, v in targets.items()}
+        raise ConfigError(
+            f"meta.target_frequencies = {show(targets)}: must be a table "
+            "{mode = frequency [1/rev]}"
+        )
+    checked = {
+        str(k): POSITIVE.check(f"meta.target_frequencies.{k}", v, "1/rev")
+        for k, v in targets.items()
+    }
     return {"description": description, "target_frequencies": checked}
 
 

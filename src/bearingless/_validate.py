@@ -197,8 +197,7 @@ class Real(Rule):
 POSITIVE = Real(low=0.0, low_open=True)
 NONNEGATIVE = Real(low=0.0)
 FINITE = Real()
-ANGLE = Real(low=-HALF_PI, high=HALF_PI, low_open=True, high_open=True,
-             allowed="in (-pi/2, pi/2)")
+ANGLE = Real(low=-HALF_PI, high=HALF_PI, low_open=True, high_open=True, allowed="in (-pi/2, pi/2)")
 
 
 @dataclass(frozen=True, slots=True)
@@ -546,9 +545,7 @@ def check_keys(path: str, raw: Mapping[Any, Any], valid: Sequence[str], what: st
         if name not in valid:
             full = f"{path}.{name}" if path else str(name)
             hint = suggest(str(name), valid) if isinstance(name, str) else ""
-            raise ConfigError(
-                f"unknown {what} {full!r}{hint or '; valid: ' + ', '.join(valid)}"
-            )
+            raise ConfigError(f"unknown {what} {full!r}{hint or '; valid: ' + ', '.join(valid)}")
 
 
 def require(condition: bool, message: Callable[[], str]) -> None:

@@ -106,8 +106,10 @@ def _documented(cls: type[_S]) -> type[_S]:
         unit, symbol = f.metadata["unit"], f.metadata["symbol"]
         detail = " ".join(x for x in (symbol, f"[{unit}]" if unit else "") if x)
         lines.append(f"    {f.name} : {f.type}")
-        lines.append(f"        {detail}{'; ' if detail else ''}{f.metadata['allowed']};"
-                     f" default {f.default!r}.")
+        lines.append(
+            f"        {detail}{'; ' if detail else ''}{f.metadata['allowed']};"
+            f" default {f.default!r}."
+        )
     cls.__doc__ = (cls.__doc__ or "").rstrip() + "\n".join(lines) + "\n"
     return cls
 
@@ -158,8 +160,10 @@ def _section_from(index: int, raw: Any) -> FlexbeamSection:
     check_keys(path, raw, SECTION_KEYS)
     missing = [k for k in SECTION_KEYS if k not in raw]
     if missing:
-        raise ConfigError(f"{path}: missing key {missing[0]!r} (each station gives all of "
-                          f"{', '.join(SECTION_KEYS)})")
+        raise ConfigError(
+            f"{path}: missing key {missing[0]!r} (each station gives all of "
+            f"{', '.join(SECTION_KEYS)})"
+        )
     for f in fields(FlexbeamSection):  # validate here so the message carries the index
         f.metadata["rule"].check(f"{path}.{f.name}", raw[f.name], f.metadata["unit"])
     return FlexbeamSection(**raw)
@@ -183,9 +187,13 @@ class Flexbeam:
     prelag: float = key(0.0, ANGLE, "rad", "zeta_f, positive lead")
     pitch: float = key(0.0, ANGLE, "rad", "theta_f")
     sections: tuple[FlexbeamSection, ...] = key(
-        (), None, "", "spanwise stiffness table",
+        (),
+        None,
+        "",
+        "spanwise stiffness table",
         allowed="tables {station, axial_stiffness, flap_stiffness, lag_stiffness, "
-        "torsion_stiffness}, stations strictly increasing from 0 to length")
+        "torsion_stiffness}, stations strictly increasing from 0 to length",
+    )
 
     def __post_init__(self) -> None:
         validate_fields(self, "flexbeam")
@@ -202,12 +210,20 @@ class Flexbeam:
             raise fail("flexbeam.sections[0].station", stations[0], "m", "0 (the flexbeam root)")
         for i in range(1, len(stations)):
             if stations[i] <= stations[i - 1]:
-                raise fail(f"flexbeam.sections[{i}].station", stations[i], "m",
-                           f"> flexbeam.sections[{i - 1}].station = {show(stations[i - 1], 'm')}"
-                           " (stations strictly increasing)")
+                raise fail(
+                    f"flexbeam.sections[{i}].station",
+                    stations[i],
+                    "m",
+                    f"> flexbeam.sections[{i - 1}].station = {show(stations[i - 1], 'm')}"
+                    " (stations strictly increasing)",
+                )
         if abs(stations[-1] - self.length) > slack:
-            raise fail(f"flexbeam.sections[{len(stations) - 1}].station", stations[-1], "m",
-                       f"flexbeam.length = {show(self.length, 'm')} (the last station is the tip)")
+            raise fail(
+                f"flexbeam.sections[{len(stations) - 1}].station",
+                stations[-1],
+                "m",
+                f"flexbeam.length = {show(self.length, 'm')} (the last station is the tip)",
+            )
 
     @property
     def is_uniform(self) -> bool:
@@ -228,10 +244,20 @@ class Blade:
 
     length: float = key(4.4, POSITIVE, "m", "L, flexbeam tip to blade tip")
     mass: float = key(30.0, POSITIVE, "kg", "m")
-    mass_center: float = key(_RESOLVED, None, "m", "x_cg, from the blade root",
-                             allowed="in (0, length]; default length / 2")
-    flap_inertia: float = key(_RESOLVED, None, "kg m^2", "I_beta, about the blade root",
-                              allowed=">= mass * mass_center**2; default mass * length**2 / 3")
+    mass_center: float = key(
+        _RESOLVED,
+        None,
+        "m",
+        "x_cg, from the blade root",
+        allowed="in (0, length]; default length / 2",
+    )
+    flap_inertia: float = key(
+        _RESOLVED,
+        None,
+        "kg m^2",
+        "I_beta, about the blade root",
+        allowed=">= mass * mass_center**2; default mass * length**2 / 3",
+    )
     pitch_inertia: float = key(0.3, POSITIVE, "kg m^2", "I_theta, about the pitch axis")
     chord: float = key(0.27, POSITIVE, "m", "c")
     precone: float = key(0.0, ANGLE, "rad", "beta_b")
@@ -248,14 +274,17 @@ class Blade:
             object.__setattr__(self, "mass_center", L / 2)
         x_cg = POSITIVE.check("blade.mass_center", self.mass_center, "m")
         if x_cg > L:
-            raise fail("blade.mass_center", x_cg, "m",
-                       f"in (0, blade.length = {show(L, 'm')}]")
+            raise fail("blade.mass_center", x_cg, "m", f"in (0, blade.length = {show(L, 'm')}]")
         object.__setattr__(self, "mass_center", x_cg)
         if self.flap_inertia is None:
             default = m * L * L / 3
             if not math.isfinite(default):
-                raise fail("blade.flap_inertia", default, "kg m^2",
-                           "finite (its default mass * length**2 / 3 overflowed)")
+                raise fail(
+                    "blade.flap_inertia",
+                    default,
+                    "kg m^2",
+                    "finite (its default mass * length**2 / 3 overflowed)",
+                )
             object.__setattr__(self, "flap_inertia", default)
         I_beta = POSITIVE.check("blade.flap_inertia", self.flap_inertia, "kg m^2")
         object.__setattr__(self, "flap_inertia", I_beta)
@@ -263,14 +292,22 @@ class Blade:
         # mass concentrated at the mass center
         bound = m * x_cg * x_cg
         if I_beta < bound * (1 - _REL):
-            raise fail("blade.flap_inertia", I_beta, "kg m^2",
-                       f">= mass * mass_center**2 = {show(bound, 'kg m^2')} (parallel-axis "
-                       "bound for the inertia about the blade root)")
+            raise fail(
+                "blade.flap_inertia",
+                I_beta,
+                "kg m^2",
+                f">= mass * mass_center**2 = {show(bound, 'kg m^2')} (parallel-axis "
+                "bound for the inertia about the blade root)",
+            )
         bound = m * self.mass_offset * self.mass_offset
         if self.pitch_inertia < bound * (1 - _REL):
-            raise fail("blade.pitch_inertia", self.pitch_inertia, "kg m^2",
-                       f">= mass * mass_offset**2 = {show(bound, 'kg m^2')} (parallel-axis "
-                       "bound for the inertia about the pitch axis)")
+            raise fail(
+                "blade.pitch_inertia",
+                self.pitch_inertia,
+                "kg m^2",
+                f">= mass * mass_offset**2 = {show(bound, 'kg m^2')} (parallel-axis "
+                "bound for the inertia about the pitch axis)",
+            )
 
     @property
     def lag_inertia(self) -> float:
@@ -289,8 +326,12 @@ class Aero:
     air_density: float = key(1.225, NONNEGATIVE, "kg/m^3", "rho; 0 means vacuum")
     lift_slope: float = key(5.7, NONNEGATIVE, "1/rad", "a")
     drag_coefficient: float = key(0.01, NONNEGATIVE, "", "c_d0")
-    inflow: str | float = key("momentum", Choice(INFLOW_MODELS, number=FINITE), "",
-                              "lambda, model name or fixed inflow ratio")
+    inflow: str | float = key(
+        "momentum",
+        Choice(INFLOW_MODELS, number=FINITE),
+        "",
+        "lambda, model name or fixed inflow ratio",
+    )
     tip_loss: float = key(1.0, Real(low=0.0, high=1.0, low_open=True), "", "B")
     root_cutout: float = key(0.0, NONNEGATIVE, "m", "from the blade root")
 
@@ -319,14 +360,18 @@ class Control:
     torque_tube_stiffness: float = key(0.0, NONNEGATIVE, "N m/rad", "K_theta")
     pitch_link_stiffness: float = key(0.0, NONNEGATIVE, "N/m", "")
     swashplate_point: tuple[float, float, float] = key(
-        (0.0, 0.0, 0.0), _point("u1", "v1", "w1"), _POINT, "S = (u1, v1, w1)")
+        (0.0, 0.0, 0.0), _point("u1", "v1", "w1"), _POINT, "S = (u1, v1, w1)"
+    )
     pitch_arm_point: tuple[float, float, float] = key(
-        (0.0, 0.0, 0.0), _point("x1", "y1", "z1"), _POINT, "J = (x1, y1, z1)")
+        (0.0, 0.0, 0.0), _point("x1", "y1", "z1"), _POINT, "J = (x1, y1, z1)"
+    )
     snubber_stiffness: float = key(0.0, NONNEGATIVE, "N/m", "")
     snubber_ground_point: tuple[float, float, float] = key(
-        (0.0, 0.0, 0.0), _point("u2", "v2", "w2"), _POINT, "(u2, v2, w2)")
+        (0.0, 0.0, 0.0), _point("u2", "v2", "w2"), _POINT, "(u2, v2, w2)"
+    )
     snubber_arm_point: tuple[float, float, float] = key(
-        (0.0, 0.0, 0.0), _point("x2", "y2", "z2"), _POINT, "(x2, y2, z2)")
+        (0.0, 0.0, 0.0), _point("x2", "y2", "z2"), _POINT, "(x2, y2, z2)"
+    )
 
     def __post_init__(self) -> None:
         validate_fields(self, "control")
@@ -356,7 +401,8 @@ class Fuselage:
     hub_height: float = key(1.2, FINITE, "m", "h, hub above the reference center")
     mass_center_below_reference: float = key(0.4, FINITE, "m", "z")
     degrees_of_freedom: tuple[str, ...] = key(
-        FUSELAGE_DEGREES_OF_FREEDOM, Subset(FUSELAGE_DEGREES_OF_FREEDOM), "", "X, Y, Phi_x, Phi_y")
+        FUSELAGE_DEGREES_OF_FREEDOM, Subset(FUSELAGE_DEGREES_OF_FREEDOM), "", "X, Y, Phi_x, Phi_y"
+    )
 
     def __post_init__(self) -> None:
         validate_fields(self, "fuselage")
@@ -373,11 +419,15 @@ class LandingGear:
     stiffness: tuple[float, float, float, float] = key(
         (1.0e5, 1.0e5, 2.0e5, 6.0e5),
         Vector(NONNEGATIVE, ("N/m", "N/m", "N m/rad", "N m/rad"), _GEAR),
-        "N/m (X, Y); N m/rad (roll, pitch)", "")
+        "N/m (X, Y); N m/rad (roll, pitch)",
+        "",
+    )
     damping: tuple[float, float, float, float] = key(
         (2.0e3, 2.0e3, 3.0e3, 8.0e3),
         Vector(NONNEGATIVE, ("N s/m", "N s/m", "N m s/rad", "N m s/rad"), _GEAR),
-        "N s/m (X, Y); N m s/rad (roll, pitch)", "")
+        "N s/m (X, Y); N m s/rad (roll, pitch)",
+        "",
+    )
 
     def __post_init__(self) -> None:
         validate_fields(self, "landing_gear")
@@ -474,20 +524,27 @@ class Config:
             if not isinstance(value, cls):
                 raise ConfigError(f"{name} = {show(value)}: must be a {cls.__name__} section")
         if self.aero.root_cutout >= self.blade.length:
-            raise fail("aero.root_cutout", self.aero.root_cutout, "m",
-                       f"< blade.length = {show(self.blade.length, 'm')}")
+            raise fail(
+                "aero.root_cutout",
+                self.aero.root_cutout,
+                "m",
+                f"< blade.length = {show(self.blade.length, 'm')}",
+            )
         system = self.control.system
         for name in _CONTROL_NEEDS[system]:
             value = getattr(self.control, name)
             if value <= 0:
                 unit = Control.__dataclass_fields__[name].metadata["unit"]
-                raise fail(f"control.{name}", value, unit,
-                           f"> 0 when control.system = {system!r}")
+                raise fail(f"control.{name}", value, unit, f"> 0 when control.system = {system!r}")
         b = self.rotor.blades
         for n in self.lag_damper.inoperative:
             if n > b:
-                raise fail("lag_damper.inoperative", list(self.lag_damper.inoperative), "",
-                           f"blade numbers in 1..{b} (rotor.blades = {b})")
+                raise fail(
+                    "lag_damper.inoperative",
+                    list(self.lag_damper.inoperative),
+                    "",
+                    f"blade numbers in 1..{b} (rotor.blades = {b})",
+                )
 
     @property
     def rotor_speed(self) -> float:
@@ -508,8 +565,13 @@ class Config:
     def lock_number(self) -> float:
         """Gamma = rho a c R^4 / I_beta [-]; I_beta = blade.flap_inertia, about the blade root."""
         R = self.radius
-        return self.aero.air_density * self.aero.lift_slope * self.blade.chord * (
-            R * R * R * R) / self.blade.flap_inertia
+        return (
+            self.aero.air_density
+            * self.aero.lift_slope
+            * self.blade.chord
+            * (R * R * R * R)
+            / self.blade.flap_inertia
+        )
 
     def _per_flap_inertia(self, stiffness: float) -> float:
         Omega0 = self.rotor.nominal_speed

@@ -209,8 +209,9 @@ def to_json(data: Mapping[str, Any], cfg: Config | None = None) -> str:
     return json.dumps(json_document(data, cfg), indent=2, allow_nan=False) + "\n"
 
 
-def write_json(path: str | os.PathLike[str], data: Mapping[str, Any],
-               cfg: Config | None = None) -> Path:
+def write_json(
+    path: str | os.PathLike[str], data: Mapping[str, Any], cfg: Config | None = None
+) -> Path:
     """Write :func:`to_json` of ``data`` to ``path`` atomically.
 
     Parameters
@@ -230,8 +231,12 @@ def write_json(path: str | os.PathLike[str], data: Mapping[str, Any],
     return write_text(path, to_json(data, cfg))
 
 
-def write_csv(path: str | os.PathLike[str], header: Sequence[str],
-              rows: Iterable[Sequence[Any]], cfg: Config | None = None) -> Path:
+def write_csv(
+    path: str | os.PathLike[str],
+    header: Sequence[str],
+    rows: Iterable[Sequence[Any]],
+    cfg: Config | None = None,
+) -> Path:
     """Write a table to a CSV file atomically, after ``#`` comment lines of provenance.
 
     Parameters
