@@ -1,0 +1,357 @@
+r"""Steady equilibrium (trim) of the blade on its flexbeam in hover.
+
+[H79] "Flexbeam Equilibrium Deflections": the steady loads on the blade depend on the
+deflections, and the flexbeam's structural loads are not expressible in closed form. We
+solve the coupled nonlinear problem by Newton's method on
+
+.. math:: x = (u, v, w, \zeta, \beta, \theta,\; c,\; \lambda),
+
+the flexbeam tip pose, the control input ``c`` and the inflow ratio, with the residual
+
+.. math:: R = \begin{pmatrix} F_b(x) - F_{fb}(u, C_{el}) \\
+                 H^T\,(M_b(x) - M_{fb}(u, C_{el})) \\
+                 \theta_{0.75}(x) - \theta_{target} \ \ \text{or}\ \ T(x) - T_{target} \\
+                 \lambda|\lambda| - C_T(x)/2 \end{pmatrix},
+
+where :math:`(F_b, M_b)` are the steady blade loads (inertia, gravity, aerodynamics,
+control system, lag damper) on the blade and :math:`(F_{fb}, M_{fb})` the loads the
+blade exerts on the flexbeam to hold its tip at the pose, from the exact flexbeam
+solution (:func:`bearingless.flexbeam.solve_tip_pose`). The first six rows are the
+generalized forces of the virtual work :math:`\delta W = \delta r_P\cdot F +
+\delta\phi\cdot M` with :math:`\delta\phi = H\,\delta(\zeta,\beta,\theta)`. The Jacobian is
+exact: complex-step derivatives of the blade loads and the exact flexbeam tangent
+stiffness.
+
+The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) angle of the
+[H79] sequence of the blade frame in hub axes, :math:`C_{hub,blade} = R_3 R_2 R_1(\theta_{0.75})`
+(the twist is zero at 0.75 R); for small elastic angles it is the paper's
+:math:`\theta_f + \theta_b + \theta`.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .aero import aerodynamic_loads, momentum_inflow_residual, rotor_thrust
+from .blade import (
+    BLADE_DOFS,
+    ROTATION,
+    TRANSLATION,
+    BladeModel,
+    BladePose,
+    HubMotion,
+    blade_pose,
+    hover_hub,
+    inertia_gravity_loads,
+)
+from .control import ControlModel, control_loads, lag_damper_loads
+from .errors import ConvergenceError, NotImplementedAnalysisError
+from .flexbeam import FlexbeamProperties, FlexbeamSolution, solve_tip_pose, tip_stiffness
+from .frames import rotation_from_angles
+
+__all__ = ["BladeLoads", "Equilibrium", "RotorModel", "blade_loads", "solve_equilibrium"]
+
+Array = NDArray[Any]
+logger = logging.getLogger(__name__)
+
+_COMPLEX_STEP = 1e-30
+
+
+@dataclass(frozen=True, slots=True)
+class RotorModel:
+    """Everything the stage functions need of one configuration, built once."""
+
+    cfg: Any  #: the validated configuration it was built from
+    blade: BladeModel
+    control: ControlModel
+    flexbeam: FlexbeamProperties
+
+    @classmethod
+    def from_config(cls, cfg: Any) -> RotorModel:
+        """Return the rotor model of ``cfg``.
+
+        Parameters
+        ----------
+        cfg
+            A validated :class:`bearingless.config.Config`.
+
+        Returns
+        -------
+        RotorModel
+            Blade, control and flexbeam models.
+        """
+        blade = BladeModel.from_config(cfg)
+        return cls(
+            cfg=cfg,
+            blade=blade,
+            control=ControlModel.from_config(cfg, blade),
+            flexbeam=FlexbeamProperties.from_config(cfg),
+        )
+
+    @property
+    def inflow_is_solved(self) -> bool:
+        """Whether the inflow ratio is an unknown of the equilibrium (momentum theory)."""
+        inflow = self.cfg.aero.inflow
+        return isinstance(inflow, str) and self.blade.air_density > 0.0
+
+    def fixed_inflow_ratio(self) -> float:
+        """Return the inflow ratio when it is not solved for [-]."""
+        inflow = self.cfg.aero.inflow
+        if isinstance(inflow, str):
+            if inflow != "momentum":
+                raise NotImplementedAnalysisError(
+                    f"aero.inflow = {inflow!r}: only 'momentum' and a fixed inflow ratio "
+                    "are implemented so far"
+                )
+            return 0.0
+        return float(inflow)
+
+
+@dataclass(frozen=True, slots=True)
+class BladeLoads:
+    """Blade-side loads on a batch of blade states (hub components, about ``P``)."""
+
+    force: Array  #: (n, 3) [N]
+    moment: Array  #: (n, 3) [N m]
+    aero_force: Array  #: (n, 3) [N], the aerodynamic part of ``force``
+    pose: BladePose
+
+
+def blade_loads(
+    rotor: RotorModel,
+    q: Array,
+    qd: Array,
+    qdd: Array,
+    control_input: Array,
+    inflow_ratio: Array,
+    hub: HubMotion | None = None,
+) -> BladeLoads:
+    """Return all loads on the blades except the flexbeam's, for a batch of states.
+
+    Parameters
+    ----------
+    rotor
+        The rotor model.
+    q, qd, qdd
+        Blade coordinates, rates and accelerations, shape (n, 6) [m, rad, /s, /s^2].
+    control_input
+        Control input ``c`` (see :mod:`bearingless.control`; in case I the blade
+        built-in pitch ``theta_b`` [rad]), shape ``()`` or ``(n,)``.
+    inflow_ratio
+        Induced inflow ratio [-], shape ``()`` or ``(n,)``.
+    hub
+        Hub-frame motion; ``None`` for a hub fixed in space.
+
+    Returns
+    -------
+    BladeLoads
+        Inertia + gravity + aerodynamic + control + lag-damper force and moment.
+    """
+    model = rotor.blade
+    hub = hover_hub(model) if hub is None else hub
+    blade_pitch = control_input if rotor.control.system == "none" else None
+    pose = blade_pose(model, q, qd, qdd, blade_pitch)
+    F, M = inertia_gravity_loads(model, pose, hub)
+    Fa, Ma = aerodynamic_loads(model, pose, hub, inflow_ratio)
+    Fc, Mc = control_loads(model, rotor.control, pose, control_input)
+    M_ld = lag_damper_loads(rotor.control, q, qd)
+    return BladeLoads(force=F + Fa + Fc, moment=M + Ma + Mc + M_ld, aero_force=Fa, pose=pose)
+
+
+def pitch_075(pose: BladePose) -> Array:
+    """Return the blade pitch at 0.75 R, the third angle of ``C_hub_blade`` [rad], shape (n,)."""
+    C = pose.C_hub_blade
+    return np.arctan(C[:, 2, 1] / C[:, 2, 2])
+
+
+@dataclass(frozen=True, slots=True)
+class Equilibrium:
+    """Converged steady state of the blade in hover ([H79] "Flexbeam Equilibrium Deflections")."""
+
+    q: Array  #: (u, v, w, zeta, beta, theta) [m, rad]
+    control_input: float  #: theta_c [rad] (II), h_c [m] (III, IV), theta_b [rad] (I)
+    inflow_ratio: float  #: lambda [-]
+    thrust: float  #: rotor thrust of b blades [N]
+    pitch_075: float  #: theta_0.75 [rad]
+    flexbeam: FlexbeamSolution  #: flexbeam solution at the tip pose
+    tip_stiffness: Array  #: exact 6x6 flexbeam tip stiffness d(F, M)/d(u, phi)
+    iterations: int
+    residual: float  #: final scaled residual [-]
+    dofs: tuple[str, ...] = field(default=BLADE_DOFS)
+
+    @property
+    def tip_rotation(self) -> Array:
+        """Elastic tip rotation ``C_el`` in hub components [-]."""
+        return rotation_from_angles(*self.q[ROTATION])
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the JSON-ready summary used by ``bearingless analyze --json``."""
+        return {
+            "tip_displacement": self.q[TRANSLATION].tolist(),
+            "tip_rotation": self.tip_rotation.tolist(),
+            "tip_angles": dict(zip(BLADE_DOFS[3:], self.q[ROTATION].tolist(), strict=True)),
+            "pitch_075": self.pitch_075,
+            "thrust": self.thrust,
+            "inflow_ratio": self.inflow_ratio,
+            "control_input": self.control_input,
+            "iterations": self.iterations,
+            "residual": self.residual,
+        }
+
+
+def _initial_guess(rotor: RotorModel, target: tuple[str, float]) -> Array:
+    """Return a starting point: undeformed tip, rigid-pitch control, BEMT inflow."""
+    cfg, model = rotor.cfg, rotor.blade
+    kind, value = target
+    theta = value if kind == "pitch" else 0.1
+    theta_built_in = cfg.flexbeam.pitch + cfg.blade.pitch
+    system = rotor.control.system
+    if system == "none":
+        c = theta - cfg.flexbeam.pitch
+    elif system == "torque_tube":
+        c = theta - theta_built_in
+    else:
+        c = float(rotor.control.pitch_arm_point[1]) * (theta - theta_built_in)
+    sigma_a = model.blades * model.chord * model.lift_slope / (np.pi * model.radius)
+    lam = sigma_a / 16.0 * (np.sqrt(1.0 + 64.0 * max(theta, 0.0) / (3.0 * sigma_a)) - 1.0)
+    return np.concatenate([np.zeros(6), [c, lam]])
+
+
+def solve_equilibrium(
+    rotor: RotorModel,
+    target: tuple[str, float] | None = None,
+    *,
+    guess: Equilibrium | None = None,
+) -> Equilibrium:
+    """Return the steady equilibrium of the blade in hover.
+
+    Parameters
+    ----------
+    rotor
+        The rotor model.
+    target
+        ``("pitch", theta_0.75 [rad])`` or ``("thrust", T [N])``; default the
+        configuration's ``analysis.pitch``.
+    guess
+        A neighbouring equilibrium to start from (continuation in a sweep).
+
+    Returns
+    -------
+    Equilibrium
+        The converged state.
+
+    Raises
+    ------
+    ConvergenceError
+        When Newton's method does not converge within ``solver.max_iterations``; the
+        message names the operating point and the residual.
+    """
+    cfg, model = rotor.cfg, rotor.blade
+    target = ("pitch", cfg.analysis.pitch) if target is None else target
+    kind, value = target
+    solve_inflow = rotor.inflow_is_solved
+    lam_fixed = rotor.fixed_inflow_ratio()
+    if guess is None:
+        x = _initial_guess(rotor, target)
+        fb_guess: FlexbeamSolution | None = None
+    else:
+        x = np.concatenate([guess.q, [guess.control_input, guess.inflow_ratio]])
+        fb_guess = guess.flexbeam
+    if not solve_inflow:
+        x[7] = lam_fixed
+    n_unknown = 8 if solve_inflow else 7
+    Omega = model.rotor_speed
+    F0 = max(model.mass * Omega**2 * model.radius, model.mass * model.gravity, 1e-12)
+    scale = np.array([F0] * 3 + [F0 * model.radius] * 3 + [1.0, 1.0])[:n_unknown]
+    if kind == "thrust":
+        scale[6] = F0 * model.blades
+    steps = cfg.solver.flexbeam_steps
+    tol, max_iter = cfg.solver.tolerance, cfg.solver.max_iterations
+    zeros = np.zeros((n_unknown, 6))
+    res_norm = np.inf
+    fb = None
+    for iteration in range(1, max_iter + 1):
+        q = x[:6]
+        C_el = rotation_from_angles(*q[ROTATION])
+        fb = solve_tip_pose(
+            rotor.flexbeam,
+            q[TRANSLATION],
+            C_el,
+            guess=fb_guess,
+            steps=steps,
+            tol=tol,
+            max_iter=max_iter,
+        )
+        fb_guess = fb
+        K_tip = tip_stiffness(fb)
+        # Complex step: one batch row per unknown.
+        xc = x[None, :] + 1j * _COMPLEX_STEP * np.eye(8)[:n_unknown]
+        loads = blade_loads(rotor, xc[:, :6], zeros, zeros, xc[:, 6], xc[:, 7])
+        L = np.concatenate([loads.force, loads.moment], axis=1)
+        H = loads.pose.H.real[0]
+        L_fb = np.concatenate([fb.force, fb.moment])
+        T_blk = np.eye(6)
+        T_blk[3:, 3:] = H
+        R = np.empty(n_unknown)
+        J = np.empty((n_unknown, n_unknown))
+        R[:6] = T_blk.T @ (L[0].real - L_fb)
+        dL = L.imag.T / _COMPLEX_STEP  # (6, n_unknown)
+        dL[:, :6] -= K_tip @ T_blk
+        J[:6] = T_blk.T @ dL
+        if kind == "pitch":
+            th = pitch_075(loads.pose)
+            R[6] = th[0].real - value
+            J[6] = th.imag / _COMPLEX_STEP
+        else:
+            thrust_c = rotor_thrust(model, loads.aero_force)
+            R[6] = thrust_c[0].real - value
+            J[6] = thrust_c.imag / _COMPLEX_STEP
+        if solve_inflow:
+            thrust_c = rotor_thrust(model, loads.aero_force)
+            r_in = momentum_inflow_residual(model, xc[:, 7], thrust_c)
+            R[7] = r_in[0].real
+            J[7] = r_in.imag / _COMPLEX_STEP
+        res_norm = float(np.max(np.abs(R / scale)))
+        logger.debug("equilibrium iteration %d: scaled residual %.3e", iteration, res_norm)
+        if res_norm < tol:
+            break
+        try:
+            dx = np.linalg.solve(J, -R)
+        except np.linalg.LinAlgError as exc:
+            raise ConvergenceError(
+                f"blade equilibrium: singular Jacobian at iteration {iteration} "
+                f"({_operating_point(rotor, target)})"
+            ) from exc
+        # Limit the rotation step to 0.2 rad so a poor start cannot leave the branch.
+        step = min(1.0, 0.2 / max(float(np.max(np.abs(dx[3:6]))), 1e-300))
+        x[:n_unknown] += step * dx
+    else:
+        raise ConvergenceError(
+            f"blade equilibrium did not converge in {max_iter} iterations at "
+            f"{_operating_point(rotor, target)} (residual {res_norm:.2e} > {tol:.0e})"
+        )
+    assert fb is not None
+    thrust = float(rotor_thrust(model, loads.aero_force)[0].real)
+    return Equilibrium(
+        q=x[:6].copy(),
+        control_input=float(x[6]),
+        inflow_ratio=float(x[7]),
+        thrust=thrust,
+        pitch_075=float(pitch_075(loads.pose)[0].real),
+        flexbeam=fb,
+        tip_stiffness=K_tip,
+        iterations=iteration,
+        residual=res_norm,
+    )
+
+
+def _operating_point(rotor: RotorModel, target: tuple[str, float]) -> str:
+    """Describe the operating point for error messages."""
+    kind, value = target
+    what = f"theta_0.75 = {value:.4g} rad" if kind == "pitch" else f"thrust = {value:.4g} N"
+    return f"Omega = {rotor.blade.rotor_speed:.4g} rad/s, {what}"
