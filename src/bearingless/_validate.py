@@ -190,7 +190,7 @@ class Real(Rule):
         too_low = lo is not None and (x <= lo if self.low_open else x < lo)
         too_high = hi is not None and (x >= hi if self.high_open else x > hi)
         if too_low or too_high:
-            raise fail(path, x, unit, self.allowed)
+            raise fail(path, value, unit, self.allowed)
         return x
 
 
@@ -337,6 +337,8 @@ class Vector(Rule):
         tuple of float
             The elements.
         """
+        if not isinstance(value, str) and callable(getattr(value, "tolist", None)):
+            value = value.tolist()  # a numpy array from a sweep
         if not isinstance(value, list | tuple) or len(value) != len(self.units):
             # the elements carry their own units; a wrong-shaped value is shown bare
             raise fail(path, value, "", self.allowed)
