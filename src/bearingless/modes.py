@@ -322,13 +322,9 @@ def state_matrix(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> FloatArray:
     C_ = _square("C", C, n)
     K_ = _square("K", K, n)
     _require_nonsingular("M", M_)
-    lu = scipy.linalg.lu_factor(M_)
-    return np.block(
-        [
-            [np.zeros((n, n)), np.eye(n)],
-            [-scipy.linalg.lu_solve(lu, K_), -scipy.linalg.lu_solve(lu, C_)],
-        ]
-    )
+    # one solve for both right-hand sides (scipy's lu_solve costs ~0.3 ms of wrapping)
+    MinvKC = np.linalg.solve(M_, np.hstack([K_, C_]))
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-MinvKC[:, :n], -MinvKC[:, n:]]])
 
 
 def second_order_modes(

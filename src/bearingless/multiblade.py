@@ -44,6 +44,7 @@ from .errors import BearinglessError
 __all__ = [
     "azimuth_variation",
     "constant_fixed_frame",
+    "fixed_frame_observer",
     "fixed_frame_weights",
     "harmonic_blocks",
     "inverse_multiblade_matrix",
@@ -396,6 +397,41 @@ def fixed_frame_weights(
     b = _split(M.shape[0], n_blade_dof, n_body, "M_rot")
     T, _, _, _ = _full_transform(psi, b, n_blade_dof, n_body)
     return np.asarray(np.einsum("ij,ik,kj->j", T, M, T), dtype=np.float64)
+
+
+def fixed_frame_observer(
+    b: int, n_blade_dof: int, n_body: int, Omega: float, psi0: float = 0.0
+) -> Callable[[float], FloatArray]:
+    """Return ``t -> O(t)``, the map from rotating-frame to fixed-frame coordinates.
+
+    Parameters
+    ----------
+    b
+        Number of blades.
+    n_blade_dof
+        Coordinates per blade.
+    n_body
+        Body coordinates at the end, passed through.
+    Omega
+        Rotor speed [rad/s].
+    psi0
+        Azimuth of blade 1 at ``t = 0`` [rad].
+
+    Returns
+    -------
+    callable
+        ``t [s] -> blockdiag(T^-1(psi0 + Omega t), I)``, for the ``observe`` argument of
+        :func:`bearingless.floquet.floquet_second_order` (report Floquet frequencies
+        and participations in multiblade coordinates).
+    """
+    _check_blades(b)
+    eye = np.eye(n_body)
+
+    def observe(t: float) -> FloatArray:
+        Ti = inverse_multiblade_matrix(psi0 + Omega * t, b, n_blade_dof)
+        return np.asarray(scipy.linalg.block_diag(Ti, eye), dtype=np.float64)
+
+    return observe
 
 
 def azimuth_variation(
