@@ -108,6 +108,8 @@ class FloquetResult:
         Fraction of the weighted displacement content in harmonic ``k_j`` [-].
     modes
         The modes, built as in :mod:`bearingless.modes`.
+    evaluations
+        Calls of ``A(t)`` by the integrator [-].
     """
 
     period: float
@@ -117,6 +119,7 @@ class FloquetResult:
     harmonic: NDArray[np.int64]
     dominance: FloatArray
     modes: Modes
+    evaluations: int
 
     def to_dict(self) -> dict[str, Any]:
         """Return the modes' JSON records with ``multiplier``, ``harmonic``, ``dominance``."""
@@ -380,6 +383,7 @@ def floquet_first_order(
         harmonic=_frozen(k),
         dominance=_frozen(dominance),
         modes=modes,
+        evaluations=samples.evaluations,
     )
 
 
