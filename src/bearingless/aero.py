@@ -77,9 +77,8 @@ def aerodynamic_loads(
     r_ac = x[None, :, None] * e1 + y_ac * e2
     r_34 = r_ac - 0.5 * model.chord * e2
     v_34 = v_P[:, None, :] + np.cross(omega_B[:, None, :], r_34)
-    lam = np.reshape(inflow_ratio, (-1, 1))
-    V = -v_34
-    V = V + np.stack([0.0 * V[..., 0], 0.0 * V[..., 0], -lam * model.rotor_speed * R], axis=-1)
+    lam = np.reshape(inflow_ratio, (-1, 1, 1))
+    V = -v_34 - (lam * model.rotor_speed * R) * np.array([0.0, 0.0, 1.0])
     V_sec2 = np.einsum("ngi,ngi->ng", V, e2)
     V_sec3 = np.einsum("ngi,ngi->ng", V, e3)
     UT, UP = -V_sec2, -V_sec3

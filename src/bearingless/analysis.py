@@ -1,20 +1,138 @@
 """Top-level stability analysis: configuration in, :class:`StabilityResult` out.
 
-The stage functions behind it (equilibrium, linearization, eigen-analysis) land with
-the physics issues; until then :func:`analyze` raises
-:class:`~bearingless.errors.NotImplementedAnalysisError`, never a fake result.
+The pipeline of [H79] for the hub-fixed (isolated blade) case: the nonlinear equilibrium
+(:func:`bearingless.equilibrium.solve_equilibrium`), the exact linearization
+(:func:`bearingless.linearize.linearize_hub_fixed`) and the eigen-analysis
+(:func:`bearingless.modes.second_order_modes`). The coupled rotor-body cases
+(``air_resonance``, ``ground_resonance``) raise
+:class:`~bearingless.errors.NotImplementedAnalysisError` until they land, never a fake
+result.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
+from .equilibrium import Equilibrium, RotorModel, solve_equilibrium
 from .errors import NotImplementedAnalysisError
+from .linearize import LinearSystem, linearize_hub_fixed
+from .modes import Modes, second_order_modes
 
-__all__ = ["analyze"]
+__all__ = ["BLADE_MODE_LABELS", "StabilityResult", "analyze", "hub_fixed_modes"]
+
+#: Physical name of a mode dominated by each rotating-frame blade coordinate.
+BLADE_MODE_LABELS: dict[str, str] = {
+    "u": "flexbeam axial",
+    "v": "flexbeam chordwise",
+    "w": "flexbeam flapwise",
+    "zeta": "lag",
+    "beta": "flap",
+    "theta": "torsion",
+}
 
 
-def analyze(cfg: Any) -> Any:
+@dataclass(frozen=True, slots=True)
+class StabilityResult:
+    """Result of one stability analysis: equilibrium, linear system and modes."""
+
+    case: str  #: ``analysis.case``
+    frame: str  #: "rotating" (hub fixed) or "fixed" (coupled rotor-body)
+    rotor_speed: float  #: Omega [rad/s]
+    equilibrium: Equilibrium
+    system: LinearSystem
+    modes: Modes
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the JSON of ``bearingless analyze --json`` (``docs/cli.md``).
+
+        Returns
+        -------
+        dict
+            ``{"case", "frame", "rotor_speed", "equilibrium": {...}, "modes": [...]}``.
+        """
+        return {
+            "case": self.case,
+            "frame": self.frame,
+            "rotor_speed": self.rotor_speed,
+            "equilibrium": self.equilibrium.to_dict(),
+            "modes": [self.modes[j].to_dict() for j in range(len(self.modes))],
+        }
+
+    def format_table(self) -> str:
+        """Return a human-readable summary: equilibrium and the table of modes.
+
+        Returns
+        -------
+        str
+            Several lines, no trailing newline.
+        """
+        eq = self.equilibrium
+        u = eq.q[:3]
+        lines = [
+            f"case {self.case} ({self.frame} frame), Omega = {self.rotor_speed:.4g} rad/s",
+            f"equilibrium: theta_0.75 = {eq.pitch_075:.4f} rad, thrust = {eq.thrust:.4g} N, "
+            f"inflow ratio = {eq.inflow_ratio:.4f}, control input = {eq.control_input:.5g}",
+            f"  tip displacement (u, v, w) = ({u[0]:.4e}, {u[1]:.4e}, {u[2]:.4e}) m",
+            f"  tip angles (zeta, beta, theta) = ({eq.q[3]:.5f}, {eq.q[4]:.5f}, {eq.q[5]:.5f}) rad"
+            f"  [{eq.iterations} iterations, residual {eq.residual:.1e}]",
+            "",
+            f"{'mode':<20} {'sigma [1/s]':>12} {'omega [rad/s]':>14} {'zeta [-]':>10} "
+            f"{'omega/Omega':>11}  {'stable':<6}  participation",
+        ]
+        for j in range(len(self.modes)):
+            m = self.modes[j]
+            part = ", ".join(
+                f"{k} {v:.2f}"
+                for k, v in sorted(m.participation.items(), key=lambda kv: -kv[1])
+                if v >= 0.05
+            )
+            per_rev = m.frequency_per_rev if m.frequency_per_rev is not None else float("nan")
+            lines.append(
+                f"{m.label:<20} {m.sigma:>12.5g} {m.omega:>14.5g} {m.damping_ratio:>10.4f} "
+                f"{per_rev:>11.4f}  {'yes' if m.sigma > 0 else 'NO':<6}  {part}"
+            )
+        return "\n".join(lines)
+
+
+def hub_fixed_modes(rotor: RotorModel, system: LinearSystem) -> Modes:
+    """Return the labelled modes of the hub-fixed blade.
+
+    Parameters
+    ----------
+    rotor
+        The rotor model (flexbeam length for the participation weights).
+    system
+        The rotating-frame linear system.
+
+    Returns
+    -------
+    Modes
+        Sorted by frequency, labelled lag, flap, torsion or flexbeam translation.
+
+    Notes
+    -----
+    The participation compares nondimensional amplitudes: translations divided by the
+    flexbeam length ``l``, angles in radians (weights ``1/l^2`` and 1). Mass weighting
+    would let the blade's large flap inertia dominate the light torsion mode, whose
+    small flap content would then name it.
+    """
+    length = rotor.flexbeam.length
+    weights = np.array([1.0 / length**2] * 3 + [1.0] * 3)
+    return second_order_modes(
+        system.M,
+        system.C,
+        system.K,
+        system.dofs,
+        labels=BLADE_MODE_LABELS,
+        rotor_speed=system.rotor_speed,
+        weights=weights,
+    )
+
+
+def analyze(cfg: Any) -> StabilityResult:
     """Run the stability analysis selected by ``cfg.analysis.case``.
 
     Parameters
@@ -31,8 +149,24 @@ def analyze(cfg: Any) -> Any:
     Raises
     ------
     NotImplementedAnalysisError
-        Always, until the blade model lands.
+        For the coupled rotor-body cases, not implemented yet.
+    ConvergenceError
+        When the equilibrium does not converge.
     """
-    raise NotImplementedAnalysisError(
-        f"analysis.case = {cfg.analysis.case!r}: the stability analysis is not implemented yet"
+    case = cfg.analysis.case
+    if case != "hub_fixed":
+        raise NotImplementedAnalysisError(
+            f"analysis.case = {case!r}: the coupled rotor-body analysis is not implemented "
+            "yet (only 'hub_fixed')"
+        )
+    rotor = RotorModel.from_config(cfg)
+    eq = solve_equilibrium(rotor)
+    system = linearize_hub_fixed(rotor, eq)
+    return StabilityResult(
+        case=case,
+        frame="rotating",
+        rotor_speed=rotor.blade.rotor_speed,
+        equilibrium=eq,
+        system=system,
+        modes=hub_fixed_modes(rotor, system),
     )

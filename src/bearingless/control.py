@@ -160,11 +160,12 @@ def _torque_tube_moment(
         [(c22 * c11 - c21 * c12) / den, (c21 * c02 - c22 * c01) / den, 0.0 * den], -1
     )
     grad_phi = np.einsum("ij,nj->ni", R0, grad_psi)
-    return -(stiffness * (vartheta - theta_c))[:, None] * grad_phi
+    moment: Array = -(stiffness * (vartheta - theta_c))[:, None] * grad_phi
+    return moment
 
 
 def control_loads(
-    model: BladeModel, control: ControlModel, pose: BladePose, control_input: Array
+    model: BladeModel, control: ControlModel, pose: BladePose, control_input: Array | float
 ) -> tuple[Array, Array]:
     """Return the pitch-control system's force and moment about ``P`` on the blades.
 

@@ -127,8 +127,8 @@ def blade_loads(
     q: Array,
     qd: Array,
     qdd: Array,
-    control_input: Array,
-    inflow_ratio: Array,
+    control_input: Array | float,
+    inflow_ratio: Array | float,
     hub: HubMotion | None = None,
 ) -> BladeLoads:
     """Return all loads on the blades except the flexbeam's, for a batch of states.
@@ -272,6 +272,12 @@ def solve_equilibrium(
         scale[6] = F0 * model.blades
     steps = cfg.solver.flexbeam_steps
     tol, max_iter = cfg.solver.tolerance, cfg.solver.max_iterations
+    # The flexbeam's residual is a tip displacement over l; its load error is that times
+    # about EA, so it is held to tol F0/EA (with a margin of 10, above round-off).
+    EA = max(
+        [rotor.flexbeam.axial_stiffness] + [s.axial_stiffness for s in rotor.flexbeam.sections]
+    )
+    tol_flexbeam = max(0.1 * tol * F0 / EA, 1e-15)
     zeros = np.zeros((n_unknown, 6))
     res_norm = np.inf
     fb = None
@@ -284,7 +290,7 @@ def solve_equilibrium(
             C_el,
             guess=fb_guess,
             steps=steps,
-            tol=tol,
+            tol=tol_flexbeam,
             max_iter=max_iter,
         )
         fb_guess = fb
@@ -294,7 +300,7 @@ def solve_equilibrium(
         loads = blade_loads(rotor, xc[:, :6], zeros, zeros, xc[:, 6], xc[:, 7])
         L = np.concatenate([loads.force, loads.moment], axis=1)
         H = loads.pose.H.real[0]
-        L_fb = np.concatenate([fb.force, fb.moment])
+        L_fb = np.concatenate([fb.tip_force, fb.tip_moment])
         T_blk = np.eye(6)
         T_blk[3:, 3:] = H
         R = np.empty(n_unknown)
@@ -317,7 +323,12 @@ def solve_equilibrium(
             R[7] = r_in[0].real
             J[7] = r_in.imag / _COMPLEX_STEP
         res_norm = float(np.max(np.abs(R / scale)))
-        logger.debug("equilibrium iteration %d: scaled residual %.3e", iteration, res_norm)
+        logger.debug(
+            "equilibrium iteration %d: scaled residual %.3e (row %d)",
+            iteration,
+            res_norm,
+            int(np.argmax(np.abs(R / scale))),
+        )
         if res_norm < tol:
             break
         try:

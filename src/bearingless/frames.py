@@ -97,7 +97,7 @@ def rot3(a: ArrayLike) -> Array:
     return _stack33([[c, -s, z], [s, c, z], [z, z, o]])
 
 
-def rotation_from_angles(zeta: complex, beta: complex, theta: complex) -> Array:
+def rotation_from_angles(zeta: ArrayLike, beta: ArrayLike, theta: ArrayLike) -> Array:
     r"""Return :math:`C = R_3(\zeta) R_2(-\beta) R_1(\theta)`, the [H79] lead-flap-pitch sequence.
 
     Parameters
@@ -121,7 +121,7 @@ def rotation_from_angles(zeta: complex, beta: complex, theta: complex) -> Array:
     >>> bool(C[2, 0] > 0)
     True
     """
-    return rot3(zeta) @ rot2(-beta) @ rot1(theta)
+    return rot3(zeta) @ rot2(-np.asarray(beta)) @ rot1(theta)
 
 
 def angles_from_rotation(C: ArrayLike) -> tuple[float, float, float]:
