@@ -248,7 +248,7 @@ class Blade:
         _RESOLVED,
         None,
         "m",
-        "x_cg, from the blade root",
+        "x_g, from the blade root",
         allowed="in (0, length]; default length / 2",
     )
     flap_inertia: float = key(
@@ -264,8 +264,8 @@ class Blade:
     prelag: float = key(0.0, ANGLE, "rad", "zeta_b")
     pitch: float = key(0.0, ANGLE, "rad", "theta_b")
     twist: float = key(0.0, ANGLE, "rad", "theta_tw, linear, root to tip")
-    mass_offset: float = key(0.0, FINITE, "m", "x_I, mass center ahead of the pitch axis")
-    aerodynamic_offset: float = key(0.0, FINITE, "m", "x_A, aerodynamic center ahead of it")
+    mass_offset: float = key(0.0, FINITE, "m", "y_g, mass center ahead of the pitch axis")
+    aerodynamic_offset: float = key(0.0, FINITE, "m", "y_ac, aerodynamic center ahead of it")
 
     def __post_init__(self) -> None:
         validate_fields(self, "blade")
