@@ -266,7 +266,11 @@ def solve_equilibrium(
         x[7] = lam_fixed
     n_unknown = 8 if solve_inflow else 7
     Omega = model.rotor_speed
-    F0 = max(model.mass * Omega**2 * model.radius, model.mass * model.gravity, 1e-12)
+    # Load scale of the residual: centrifugal or weight; at (near) zero speed in vacuum,
+    # 1e-6 of the nominal centrifugal force, so round-off is not mistaken for a residual.
+    Omega_0 = cfg.rotor.nominal_speed
+    F0 = model.mass * model.radius * max(Omega**2, 1e-6 * Omega_0**2)
+    F0 = max(F0, model.mass * model.gravity)
     scale = np.array([F0] * 3 + [F0 * model.radius] * 3 + [1.0, 1.0])[:n_unknown]
     if kind == "thrust":
         scale[6] = F0 * model.blades
