@@ -86,18 +86,26 @@ def test_hinge_limit_frequencies_converge_linearly_in_l() -> None:
         assert err[-1] < 5e-3, f"{k}: relative error {err[-1]:.2e} at l = 5 mm"
 
 
-def _cantilever_stiffness(EA: float, EI_flap: float, EI_lag: float, GJ: float, l: float):
-    """Linear Euler-Bernoulli cantilever tip stiffness in (u, v, w, phi1, phi2, phi3).
+def _cantilever_stiffness(EA: float, EI_flap: float, EI_lag: float, GJ: float, length: float):
+    """Return the linear cantilever tip stiffness in (u, v, w, phi1, phi2, phi3).
 
     Standard beam-element result (Przemieniecki, Theory of Matrix Structural Analysis,
     1968, ch. 5): v' = phi3 and w' = -phi2 for rotations about the hub axes.
     """
     K = np.zeros((6, 6))
-    K[0, 0] = EA / l
-    K[3, 3] = GJ / l
-    K[1, 1], K[1, 5], K[5, 5] = 12 * EI_lag / l**3, -6 * EI_lag / l**2, 4 * EI_lag / l
+    K[0, 0] = EA / length
+    K[3, 3] = GJ / length
+    K[1, 1], K[1, 5], K[5, 5] = (
+        12 * EI_lag / length**3,
+        -6 * EI_lag / length**2,
+        4 * EI_lag / length,
+    )
     K[5, 1] = K[1, 5]
-    K[2, 2], K[2, 4], K[4, 4] = 12 * EI_flap / l**3, 6 * EI_flap / l**2, 4 * EI_flap / l
+    K[2, 2], K[2, 4], K[4, 4] = (
+        12 * EI_flap / length**3,
+        6 * EI_flap / length**2,
+        4 * EI_flap / length,
+    )
     K[4, 2] = K[2, 4]
     return K
 
