@@ -251,7 +251,7 @@ def test_take_reorders_without_renaming() -> None:
 
 @pytest.mark.parametrize(
     "module",
-    ["bearingless.modes", "bearingless.multiblade", "bearingless.floquet"],
+    ["bearingless.modes", "bearingless.multiblade", "bearingless.floquet", "bearingless.tracking"],
 )
 def test_linear_system_modules_do_not_import_matplotlib(module: str) -> None:
     code = f"import sys, {module}; assert 'matplotlib' not in sys.modules"

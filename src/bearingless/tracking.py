@@ -1,0 +1,390 @@
+r"""Mode tracking along a sweep: identities by eigenvector correlation.
+
+Modes come out of each eigen-analysis sorted by frequency; along a sweep two modes
+whose frequencies cross (a true crossing, orthogonal shapes) swap places in that
+order, and two coupled modes veer (their frequencies approach and separate again
+while their shapes exchange). A curve of the paper's kind (damping of one mode
+against rotor speed, [H79] Figs. 13-17) needs the identity of each mode from point to
+point.
+
+Definition used here: a mode keeps its identity along the path on which its
+eigenvector varies continuously with the swept parameter. Through a true crossing
+the shape is kept and the frequency order swaps; through a veering the branch is
+kept (the lower stays the lower) and the shape exchanges gradually. Modes of the same
+shape (a rotor's regressing and progressing lag, which share one multiblade whirl
+shape, MAC near 1) are told apart by their eigenvalues. A step that leaps
+a narrow veering cannot tell it from a crossing by the shapes at its ends; such steps
+(two tracks that swap their frequency order) and steps whose correlations are
+ambiguous are refined by the caller's ``refine`` hook when given, else reported.
+
+Between neighbouring points ``a`` and ``b`` the assignment minimizes (Hungarian
+algorithm, ``scipy.optimize.linear_sum_assignment``) the cost
+
+.. math::
+
+    c_{ij} = 1 - \mathrm{MAC}_{ij}
+             + \kappa \frac{|s_i - s_j|}{\max(|s_i|, |s_j|)},
+    \qquad
+    \mathrm{MAC}_{ij} = \frac{|v_i^H W u_j|^2}{(v_i^H W v_i)(u_j^H W u_j)},
+
+with ``W`` the mass matrix (or the diagonal participation weights of the modes) and
+``kappa`` the ``eigenvalue_weight``. (MAC: Allemang & Brown, "A correlation coefficient
+for modal vector analysis", 1st IMAC, 1982.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import BearinglessError
+from .modes import Modes
+
+__all__ = ["Tracking", "mac", "track"]
+
+FloatArray = NDArray[np.float64]
+Refine = Callable[[float, float], Sequence[Modes]]
+
+#: Modes of one point whose eigenvalues agree to this (relative) are degenerate: their
+#: eigenvectors are any basis of a shared subspace and are not compared [-].
+DEGENERATE_RTOL = 1e-8
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Tracking:
+    """Identities of the modes along a sweep.
+
+    Attributes
+    ----------
+    parameters
+        Swept parameter at each point (indices when none was given).
+    order
+        Shape ``(n_points, n_tracks)``: index in ``sweep[p]`` of track ``t``, ``-1``
+        where the track is absent (a pair that became two real roots, or back).
+    eigenvalues
+        Shape ``(n_points, n_tracks)``: ``s = -sigma + i omega`` [1/s] of each track,
+        NaN where absent.
+    labels
+        Label of each track at its first point.
+    mac
+        Shape ``(n_points - 1, n_tracks)``: MAC of the assignment across step ``p``
+        (through the refined points, the smallest), NaN where absent.
+    ambiguous
+        Steps ``p`` (between points ``p`` and ``p + 1``) whose correlations stayed
+        ambiguous after any refinement.
+    swaps
+        Steps across which two tracks swapped their frequency order (a crossing, or a
+        veering the step leapt), after any refinement.
+    refined
+        Steps at which ``refine`` was called.
+    """
+
+    parameters: FloatArray
+    order: NDArray[np.intp]
+    eigenvalues: NDArray[np.complex128]
+    labels: tuple[str, ...]
+    mac: FloatArray
+    ambiguous: tuple[int, ...]
+    swaps: tuple[int, ...]
+    refined: tuple[int, ...]
+
+    @property
+    def sigma(self) -> FloatArray:
+        """Decay rate of each track at each point [1/s] (NaN where absent)."""
+        return np.asarray(-self.eigenvalues.real, dtype=np.float64)
+
+    @property
+    def omega(self) -> FloatArray:
+        """Frequency of each track at each point [rad/s] (NaN where absent)."""
+        return np.asarray(self.eigenvalues.imag, dtype=np.float64)
+
+    def tracked(self, sweep: Sequence[Modes]) -> list[Modes]:
+        """Return the sweep's modes reordered by track and relabelled by track label.
+
+        Parameters
+        ----------
+        sweep
+            The sequence of :class:`Modes` that was tracked.
+
+        Returns
+        -------
+        list of Modes
+            One per point, the modes of the tracks present there, in track order.
+        """
+        out = []
+        for p, modes in enumerate(sweep):
+            present = np.flatnonzero(self.order[p] >= 0)
+            picked = modes.take(self.order[p, present])
+            out.append(
+                Modes(
+                    eigenvalues=picked.eigenvalues,
+                    vectors=picked.vectors,
+                    participation=picked.participation,
+                    dof_names=picked.dof_names,
+                    weights=picked.weights,
+                    labels=tuple(self.labels[t] for t in present.tolist()),
+                    rotor_speed=picked.rotor_speed,
+                )
+            )
+        return out
+
+
+def mac(a: Modes, b: Modes, mass: ArrayLike | None = None) -> FloatArray:
+    r"""Return the modal assurance criterion between the modes of ``a`` and ``b`` [-].
+
+    Parameters
+    ----------
+    a, b
+        Modes over the same coordinates (``dof_names`` equal).
+    mass
+        ``W``: a full mass matrix [kg, kg m^2] over those coordinates; default the
+        diagonal participation weights of ``a``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(a), len(b))``, entries in ``[0, 1]``.
+
+    Raises
+    ------
+    BearinglessError
+        If the coordinates differ or ``mass`` has the wrong shape.
+
+    Notes
+    -----
+    .. math:: \mathrm{MAC}_{ij} = \frac{|v_i^H W u_j|^2}{(v_i^H W v_i)(u_j^H W u_j)}
+
+    Examples
+    --------
+    >>> from bearingless.modes import second_order_modes
+    >>> import numpy as np
+    >>> m = second_order_modes(np.eye(2), np.zeros((2, 2)), np.diag([1.0, 4.0]), ["a", "b"])
+    >>> np.round(mac(m, m), 12).tolist()
+    [[1.0, 0.0], [0.0, 1.0]]
+    """
+    if a.dof_names != b.dof_names:
+        raise BearinglessError(
+            f"mac: the modes are over different coordinates {a.dof_names} and {b.dof_names}"
+        )
+    n = len(a.dof_names)
+    if mass is None:
+        W = np.diag(a.weights)
+    else:
+        W = np.asarray(mass, dtype=np.float64)
+        if W.shape != (n, n):
+            raise BearinglessError(f"mass: shape {W.shape}, expected ({n}, {n})")
+    V, U = a.vectors, b.vectors
+    cross = np.abs(V.conj().T @ W @ U) ** 2
+    na = np.real(np.einsum("ij,ik,kj->j", V.conj(), W, V))
+    nb = np.real(np.einsum("ij,ik,kj->j", U.conj(), W, U))
+    denom = np.outer(na, nb)
+    out = np.where(denom > 0.0, cross / np.where(denom > 0.0, denom, 1.0), 0.0)
+    return np.asarray(np.clip(out, 0.0, 1.0), dtype=np.float64)
+
+
+@dataclass(frozen=True, slots=True)
+class _Step:
+    """Assignment across one step: ``target[i]`` in ``b`` for mode ``i`` of ``a``."""
+
+    target: NDArray[np.intp]
+    mac: FloatArray
+    ambiguous: bool
+    swap: bool
+
+
+def _degenerate(s: NDArray[np.complex128]) -> NDArray[np.bool_]:
+    scale = np.maximum(np.maximum(np.abs(s)[:, None], np.abs(s)[None, :]), 1e-300)
+    close = np.abs(s[:, None] - s[None, :]) <= DEGENERATE_RTOL * scale
+    return np.asarray(close, dtype=np.bool_)
+
+
+def _assign(
+    a: Modes, b: Modes, mass: ArrayLike | None, eigenvalue_weight: float, margin: float
+) -> _Step:
+    M = mac(a, b, mass)
+    sa, sb = a.eigenvalues, b.eigenvalues
+    scale = np.maximum(np.maximum(np.abs(sa)[:, None], np.abs(sb)[None, :]), 1e-300)
+    cost = 1.0 - M + eigenvalue_weight * np.abs(sa[:, None] - sb[None, :]) / scale
+    rows, cols = scipy.optimize.linear_sum_assignment(cost)
+    target = np.full(len(a), -1, dtype=np.intp)
+    target[rows] = cols
+    values = np.full(len(a), np.nan)
+    values[rows] = M[rows, cols]
+    deg_a, deg_b = _degenerate(sa), _degenerate(sb)
+    ambiguous = False
+    for i, j in zip(rows.tolist(), cols.tolist(), strict=True):
+        rival_b = cost[i, ~deg_b[j]]
+        rival_a = cost[~deg_a[i], j]
+        rival = min(np.min(rival_b, initial=np.inf), np.min(rival_a, initial=np.inf))
+        ambiguous = ambiguous or bool(rival < cost[i, j] + margin)
+    return _Step(target=target, mac=values, ambiguous=ambiguous, swap=_swapped(sa, sb, target))
+
+
+def _swapped(
+    sa: NDArray[np.complex128], sb: NDArray[np.complex128], target: NDArray[np.intp]
+) -> bool:
+    """Whether two assigned modes reverse their frequency order from ``a`` to ``b``."""
+    rows = np.flatnonzero(target >= 0)
+    cols = target[rows]
+    om_a, om_b = sa.imag[rows], sb.imag[cols]
+    before = np.sign(om_a[:, None] - om_a[None, :])
+    after = np.sign(om_b[:, None] - om_b[None, :])
+    tied = _degenerate(sa)[np.ix_(rows, rows)] | _degenerate(sb)[np.ix_(cols, cols)]
+    return bool(np.any((before * after < 0) & ~tied))
+
+
+def _compose(first: _Step, second: _Step) -> _Step:
+    target = np.where(first.target >= 0, second.target[np.maximum(first.target, 0)], -1)
+    target = np.asarray(target, dtype=np.intp)
+    sec = np.where(first.target >= 0, second.mac[np.maximum(first.target, 0)], np.nan)
+    return _Step(
+        target=target,
+        mac=np.fmin(first.mac, sec),
+        ambiguous=first.ambiguous or second.ambiguous,
+        swap=False,
+    )
+
+
+def track(
+    sweep: Sequence[Modes],
+    parameters: ArrayLike | None = None,
+    *,
+    mass: ArrayLike | None = None,
+    eigenvalue_weight: float = 0.5,
+    margin: float = 0.1,
+    refine: Refine | None = None,
+    max_depth: int = 4,
+) -> Tracking:
+    """Assign identities to the modes of a sweep.
+
+    Parameters
+    ----------
+    sweep
+        :class:`Modes` at each point, over the same coordinates.
+    parameters
+        Swept parameter at each point [its unit]; default the point indices.
+    mass
+        Mass matrix for the MAC [kg, kg m^2]; default the modes' diagonal weights.
+    eigenvalue_weight
+        ``kappa``: weight of the relative eigenvalue distance in the cost [-].
+    margin
+        A step is ambiguous when, for an assigned pair ``(i, j)``, another mode of
+        either point (not degenerate with ``i`` or ``j``) has a cost within ``margin``
+        of ``c_ij`` [-]: the shapes alone cannot separate a rotor's regressing and
+        progressing modes, which share one multiblade whirl shape, so the cost (shape
+        and eigenvalue) decides.
+    refine
+        ``refine(p_a, p_b) -> [Modes, ...]``: the modes at intermediate parameter
+        values, equally spaced strictly between ``p_a`` and ``p_b``, in order. Called
+        for ambiguous steps and for steps where two tracks swap frequency order,
+        recursively to ``max_depth`` levels.
+    max_depth
+        Deepest refinement [-].
+
+    Returns
+    -------
+    Tracking
+        Track table, with the steps refined and the ones still ambiguous.
+
+    Raises
+    ------
+    BearinglessError
+        If the sweep is empty, the parameters do not match it, or the coordinates differ.
+
+    Notes
+    -----
+    Degenerate modes of one point (equal eigenvalues, for example a symmetric rotor's
+    collective and differential modes) are assigned like the others but not counted
+    as ambiguous among themselves: their eigenvectors are an arbitrary basis of one
+    subspace, and no step size changes that.
+    """
+    if len(sweep) == 0:
+        raise BearinglessError("track: the sweep is empty")
+    params = (
+        np.arange(len(sweep), dtype=np.float64)
+        if parameters is None
+        else np.asarray(parameters, dtype=np.float64).ravel()
+    )
+    if params.size != len(sweep):
+        raise BearinglessError(
+            f"parameters: {params.size} values for a sweep of {len(sweep)} points"
+        )
+
+    refined: list[int] = []
+    called = False
+
+    def step(a: Modes, b: Modes, pa: float, pb: float, depth: int) -> _Step:
+        nonlocal called
+        st = _assign(a, b, mass, eigenvalue_weight, margin)
+        if refine is None or depth >= max_depth or not (st.ambiguous or st.swap):
+            return st
+        called = True
+        middle = list(refine(pa, pb))
+        if not middle:
+            return st
+        pts = [pa, *np.linspace(pa, pb, len(middle) + 2)[1:-1].tolist(), pb]
+        chain = [a, *middle, b]
+        out = step(chain[0], chain[1], pts[0], pts[1], depth + 1)
+        for k in range(1, len(chain) - 1):
+            out = _compose(out, step(chain[k], chain[k + 1], pts[k], pts[k + 1], depth + 1))
+        # judged on the end points: an intermediate point exactly at a crossing is a tie
+        swap = _swapped(a.eigenvalues, b.eigenvalues, out.target)
+        return _Step(target=out.target, mac=out.mac, ambiguous=out.ambiguous, swap=swap)
+
+    n0 = len(sweep[0])
+    columns: list[list[int]] = [[i] for i in range(n0)]
+    labels = list(sweep[0].labels)
+    macs: list[list[float]] = [[] for _ in range(n0)]
+    ambiguous: list[int] = []
+    swaps: list[int] = []
+    for p in range(len(sweep) - 1):
+        a, b = sweep[p], sweep[p + 1]
+        called = False
+        st = step(a, b, float(params[p]), float(params[p + 1]), 0)
+        if called:
+            refined.append(p)
+        if st.ambiguous:
+            ambiguous.append(p)
+        if st.swap:
+            swaps.append(p)
+        claimed = set()
+        for t, col in enumerate(columns):
+            i = col[-1]
+            j = int(st.target[i]) if i >= 0 else -1
+            col.append(j)
+            macs[t].append(float(st.mac[i]) if i >= 0 and j >= 0 else np.nan)
+            if j >= 0:
+                claimed.add(j)
+        for j in range(len(b)):
+            if j not in claimed:
+                columns.append([-1] * (p + 1) + [j])
+                macs.append([np.nan] * (p + 1))
+                labels.append(b.labels[j])
+
+    order = np.array(columns, dtype=np.intp).T
+    eig = np.full(order.shape, np.nan + 0j)
+    for p, modes in enumerate(sweep):
+        present = order[p] >= 0
+        eig[p, present] = modes.eigenvalues[order[p, present]]
+    mac_table = np.array(macs, dtype=np.float64).T.reshape(len(sweep) - 1, len(columns))
+    return Tracking(
+        parameters=_frozen(params),
+        order=_frozen(order),
+        eigenvalues=_frozen(eig),
+        labels=tuple(labels),
+        mac=_frozen(mac_table),
+        ambiguous=tuple(ambiguous),
+        swaps=tuple(swaps),
+        refined=tuple(refined),
+    )
+
+
+def _frozen(a: NDArray[Any]) -> NDArray[Any]:
+    out = np.array(a, copy=True)
+    out.setflags(write=False)
+    return out
