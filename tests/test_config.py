@@ -1156,3 +1156,12 @@ def test_any_text_gives_a_config_or_a_config_error(text: str) -> None:
 )
 def test_any_override_gives_a_config_or_a_config_error(overrides: list[str]) -> None:
     _config_or_config_error(lambda: load_config("nominal", overrides))
+
+
+@pytest.mark.skipif(not DOCS.exists(), reason="docs/ not shipped with this copy")
+def test_toml_examples_in_the_docs_load() -> None:
+    text = DOCS.read_text(encoding="utf-8")
+    blocks = re.findall(r"```toml\n(.*?)```", text, re.S)
+    assert blocks
+    for block in blocks:
+        assert isinstance(config_from_toml(block, source="docs/config.md"), Config)
