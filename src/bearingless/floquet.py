@@ -122,7 +122,15 @@ class FloquetResult:
     evaluations: int
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the modes' JSON records with ``multiplier``, ``harmonic``, ``dominance``."""
+        """Return the JSON record of the analysis.
+
+        Returns
+        -------
+        dict
+            :meth:`bearingless.modes.Modes.to_dict` with, per mode, ``multiplier``
+            ``[re, im]``, ``harmonic`` ``k`` and ``dominance``; and ``period`` [s] and the
+            ``frequency_convention`` in words.
+        """
         d = self.modes.to_dict()
         for j, rec in enumerate(d["modes"]):
             lam = complex(self.multipliers[j])

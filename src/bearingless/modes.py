@@ -88,7 +88,11 @@ class Mode:
     def to_dict(self) -> dict[str, Any]:
         """Return the JSON record of the mode (no eigenvector).
 
-        Keys: ``label, sigma, omega, damping_ratio, frequency_per_rev, participation``.
+        Returns
+        -------
+        dict
+            Keys ``label, sigma [1/s], omega [rad/s], damping_ratio [-],
+            frequency_per_rev [-] (or None), participation {dof name: fraction}``.
         """
         return {
             "label": self.label,
@@ -196,7 +200,14 @@ class Modes:
         )
 
     def to_dict(self) -> dict[str, Any]:
-        """Return ``{"rotor_speed", "dof_names", "modes": [Mode.to_dict(), ...]}``."""
+        """Return the JSON record of all modes.
+
+        Returns
+        -------
+        dict
+            ``{"rotor_speed": Omega [rad/s] or None, "dof_names": [...],
+            "modes": [Mode.to_dict(), ...]}``.
+        """
         return {
             "rotor_speed": None if self.rotor_speed is None else float(self.rotor_speed),
             "dof_names": list(self.dof_names),
@@ -206,7 +217,16 @@ class Modes:
     def take(self, indices: Sequence[int] | NDArray[np.intp]) -> Modes:
         """Return a new :class:`Modes` with the modes ``indices``, in that order.
 
-        Labels are kept as they are (no renumbering), so a tracked sweep keeps names.
+        Parameters
+        ----------
+        indices
+            Mode indices into this object.
+
+        Returns
+        -------
+        Modes
+            The selected modes; labels kept as they are (no renumbering), so a
+            tracked sweep keeps its names.
         """
         idx = np.asarray(indices, dtype=np.intp)
         return Modes(
