@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import doctest
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -137,19 +138,44 @@ def test_coleman_undamped_instability_is_reproduced() -> None:
     # (Coleman & Feingold 1958): a root with sigma < 0 in both the closed form and ours
     b, Omega = 4, 17.0
     rotor = isotropic_rotor(b)
-    bare = ColemanRotor(
-        **{
-            **{f: getattr(rotor, f) for f in rotor.__dataclass_fields__ if f != "dof_names"},
-            "lag_dampers": (0.0,) * b,
-            "damper_x": 0.0,
-            "damper_y": 0.0,
-        }
-    )
+    bare = replace(rotor, lag_dampers=(0.0,) * b, damper_x=0.0, damper_y=0.0)
     closed = isotropic_eigenvalues(bare, Omega)
     MF, CF, KF = constant_fixed_frame(rotating_system(bare, Omega), Omega, 1, 2)
     modes = second_order_modes(MF, CF, KF, (*multiblade_names(["zeta"], b), "x", "y"))
     assert closed.real.max() > 1.0  # s = -sigma + i omega: growth rate > 1/s
     assert_allclose(-modes.sigma.min(), closed.real.max(), rtol=1e-10)
+
+
+@pytest.mark.parametrize("b", [3, 4, 6])
+def test_coleman_deutsch_damping_requirement_at_coincidence(b: int) -> None:
+    """The Deutsch-type requirement C C_zeta = (b/2) S^2 Omega^2 (1 - nu)^3 / nu marks the boundary.
+
+    At the coincidence speed Omega (1 - nu) = omega_x = sqrt(K / M) (nu = omega_zeta / Omega,
+    here sqrt(e S / I) with no lag spring), put s = i omega_x in Coleman's quartic: the hub
+    factor is i C omega_x and the lag factor -i C_zeta nu Omega, so the root sits on the
+    imaginary axis exactly when C C_zeta nu Omega omega_x = (b/2) S^2 omega_x^4 (issue 5).
+    Checked on the multiblade-transformed rotating-frame system, not on the quartic.
+    """
+    base = isotropic_rotor(b)
+    nu = np.sqrt(base.hinge_offset * base.first_moment / base.inertia)
+    omega_x = np.sqrt(base.spring_x / base.total_mass_x)
+    Omega = omega_x / (1.0 - nu)
+    C = base.damper_x
+    S = base.first_moment
+    C_zeta = 0.5 * b * S**2 * Omega**2 * (1.0 - nu) ** 3 / nu / C
+    names = (*multiblade_names(["zeta"], b), "x", "y")
+
+    def least_damped(factor: float) -> complex:
+        rotor = replace(base, lag_dampers=(factor * C_zeta,) * b)
+        MF, CF, KF = constant_fixed_frame(rotating_system(rotor, Omega), Omega, 1, 2)
+        modes = second_order_modes(MF, CF, KF, names)
+        return complex(modes.eigenvalues[np.argmin(modes.sigma)])
+
+    s = least_damped(1.0)
+    # on the boundary: sigma = 0 to round-off of a 2(b + 2)-state QZ (|s| ~ 12 rad/s)
+    assert_allclose(s.real, 0.0, atol=1e-10 * abs(s), err_msg="Deutsch criterion")
+    assert_allclose(s.imag, omega_x, rtol=1e-10)
+    assert least_damped(1.01).real < 0.0 < least_damped(0.99).real
 
 
 @pytest.mark.parametrize("b", [3, 4, 5])
