@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .blade import BladeModel, BladePose, HubMotion, inertial_kinematics
-from .frames import rot1
+from .frames import cross
 
 __all__ = ["aerodynamic_loads", "momentum_inflow_residual", "rotor_thrust"]
 
@@ -66,21 +66,19 @@ def aerodynamic_loads(
     v_P, _, omega_B, _ = inertial_kinematics(pose, hub)
     x = model.stations
     R = model.radius
-    r_station = R - model.blade_length + x
-    theta_tw = model.twist * (r_station - 0.75 * R) / model.blade_length
-    C_blade_sec = rot1(theta_tw)  # (G, 3, 3)
-    C_sec = np.einsum("nij,gjk->ngik", pose.C_hub_blade, C_blade_sec)
-    e1 = pose.C_hub_blade[:, None, :, 0]
-    e2, e3 = C_sec[..., 1], C_sec[..., 2]
-    y_ac = model.aerodynamic_offset
+    C = pose.C_hub_blade
+    # Section chord and normal directions e2, e3 (hub components), shape (n, G, 3).
+    e2 = np.swapaxes(C @ model.section_chord.T, 1, 2)
+    e3 = np.swapaxes(C @ model.section_normal.T, 1, 2)
+    e1 = C[:, None, :, 0]
     # Aerodynamic center (quarter chord) and three-quarter-chord point relative to P.
-    r_ac = x[None, :, None] * e1 + y_ac * e2
+    r_ac = x[None, :, None] * e1 + model.aerodynamic_offset * e2
     r_34 = r_ac - 0.5 * model.chord * e2
-    v_34 = v_P[:, None, :] + np.cross(omega_B[:, None, :], r_34)
     lam = np.reshape(inflow_ratio, (-1, 1, 1))
-    V = -v_34 - (lam * model.rotor_speed * R) * np.array([0.0, 0.0, 1.0])
-    V_sec2 = np.einsum("ngi,ngi->ng", V, e2)
-    V_sec3 = np.einsum("ngi,ngi->ng", V, e3)
+    V = -(v_P[:, None, :] + cross(omega_B[:, None, :], r_34))
+    V = V - (lam * model.rotor_speed * R) * np.array([0.0, 0.0, 1.0])
+    V_sec2 = (V * e2).sum(axis=-1)
+    V_sec3 = (V * e3).sum(axis=-1)
     UT, UP = -V_sec2, -V_sec3
     W = np.sqrt(UT * UT + UP * UP)
     alpha = -np.arctan(UP / UT)
@@ -91,7 +89,7 @@ def aerodynamic_loads(
     c3 = UT * lift - UP * drag
     f = c2[..., None] * e2 + c3[..., None] * e3
     F = f.sum(axis=1)
-    M = np.cross(r_ac, f).sum(axis=1)
+    M = cross(r_ac, f).sum(axis=1)
     return F, M
 
 

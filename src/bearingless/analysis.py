@@ -132,13 +132,16 @@ def hub_fixed_modes(rotor: RotorModel, system: LinearSystem) -> Modes:
     )
 
 
-def analyze(cfg: Any) -> StabilityResult:
+def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResult:
     """Run the stability analysis selected by ``cfg.analysis.case``.
 
     Parameters
     ----------
     cfg
         A validated :class:`bearingless.config.Config`.
+    guess
+        The result at a neighbouring configuration: its equilibrium starts the Newton
+        iteration (continuation in a sweep).
 
     Returns
     -------
@@ -160,7 +163,7 @@ def analyze(cfg: Any) -> StabilityResult:
             "yet (only 'hub_fixed')"
         )
     rotor = RotorModel.from_config(cfg)
-    eq = solve_equilibrium(rotor)
+    eq = solve_equilibrium(rotor, guess=None if guess is None else guess.equilibrium)
     system = linearize_hub_fixed(rotor, eq)
     return StabilityResult(
         case=case,

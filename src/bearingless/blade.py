@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .frames import angular_velocity_matrix, rotation_from_angles
+from .frames import angular_velocity_matrix, cross, rot1, rotation_from_angles
 
 __all__ = [
     "BLADE_DOFS",
@@ -77,6 +77,8 @@ class BladeModel:
     lift_slope: float  #: a [1/rad]
     drag_coefficient: float  #: c_d0 [-]
     stations: Array  #: spanwise quadrature stations from the blade root [m]
+    section_chord: Array  #: chord direction of each station's section, blade axes (G, 3) [-]
+    section_normal: Array  #: normal direction of each station's section, blade axes (G, 3) [-]
     lift_weights: Array  #: quadrature weights of the lift (zero beyond the tip-loss station) [m]
     drag_weights: Array  #: quadrature weights of the profile drag [m]
     gravity: float  #: g [m/s^2]
@@ -116,6 +118,10 @@ class BladeModel:
         lift_x = x0 + 0.5 * (x_lift - x0) * (nodes + 1.0)
         drag_x = x0 + 0.5 * (bl.length - x0) * (nodes + 1.0)
         zeros = np.zeros_like(weights)
+        stations = np.concatenate([lift_x, drag_x])
+        # Linear twist, zero at 0.75 R, rotates each section about the blade axis.
+        theta_tw = bl.twist * (radius - bl.length + stations - 0.75 * radius) / bl.length
+        C_blade_sec = rot1(theta_tw)
         return cls(
             blades=cfg.rotor.blades,
             rotor_speed=cfg.rotor.speed_ratio * cfg.rotor.nominal_speed,
@@ -134,7 +140,9 @@ class BladeModel:
             air_density=ae.air_density,
             lift_slope=ae.lift_slope,
             drag_coefficient=ae.drag_coefficient,
-            stations=np.concatenate([lift_x, drag_x]),
+            stations=stations,
+            section_chord=C_blade_sec[:, :, 1].copy(),
+            section_normal=C_blade_sec[:, :, 2].copy(),
             lift_weights=np.concatenate([0.5 * (x_lift - x0) * weights, zeros]),
             drag_weights=np.concatenate([zeros, 0.5 * (bl.length - x0) * weights]),
             gravity=cfg.analysis.gravity,
@@ -284,16 +292,10 @@ def inertial_kinematics(pose: BladePose, hub: HubMotion) -> tuple[Array, Array, 
     w_h, al_h = hub.angular_velocity, hub.angular_acceleration
     r, rd, rdd = pose.tip, pose.tip_velocity, pose.tip_acceleration
     w_h = np.broadcast_to(w_h, r.shape)
-    v_P = hub.velocity + np.cross(w_h, r) + rd
-    a_P = (
-        hub.acceleration
-        + np.cross(al_h, r)
-        + np.cross(w_h, np.cross(w_h, r))
-        + 2.0 * np.cross(w_h, rd)
-        + rdd
-    )
+    v_P = hub.velocity + cross(w_h, r) + rd
+    a_P = hub.acceleration + cross(al_h, r) + cross(w_h, cross(w_h, r)) + 2.0 * cross(w_h, rd) + rdd
     omega_B = w_h + pose.omega_rel
-    alpha_B = al_h + pose.alpha_rel + np.cross(w_h, pose.omega_rel)
+    alpha_B = al_h + pose.alpha_rel + cross(w_h, pose.omega_rel)
     return v_P, a_P, omega_B, alpha_B
 
 
@@ -328,12 +330,12 @@ def inertia_gravity_loads(
     """
     _, a_P, omega_B, alpha_B = inertial_kinematics(pose, hub)
     C = pose.C_hub_blade
-    S = np.einsum("nij,j->ni", C, model.first_moment)  # m rho
-    J = np.einsum("nij,jk,nlk->nil", C, model.inertia, C)
+    S = C @ model.first_moment  # m rho
+    J = C @ model.inertia @ np.swapaxes(C, 1, 2)
     m = model.mass
     g = np.broadcast_to(hub.gravity, a_P.shape)
-    F = -(m * a_P + np.cross(alpha_B, S) + np.cross(omega_B, np.cross(omega_B, S))) + m * g
-    J_alpha = np.einsum("nij,nj->ni", J, alpha_B)
-    J_omega = np.einsum("nij,nj->ni", J, omega_B)
-    M = -(np.cross(S, a_P) + J_alpha + np.cross(omega_B, J_omega)) + np.cross(S, g)
+    F = -(m * a_P + cross(alpha_B, S) + cross(omega_B, cross(omega_B, S))) + m * g
+    J_alpha = (J @ alpha_B[:, :, None])[:, :, 0]
+    J_omega = (J @ omega_B[:, :, None])[:, :, 0]
+    M = -(cross(S, a_P) + J_alpha + cross(omega_B, J_omega)) + cross(S, g)
     return F, M

@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 
 from .blade import BladeModel, BladePose
 from .errors import ConfigError
+from .frames import cross
 
 __all__ = ["CONTROL_SYSTEMS", "ControlModel", "control_loads", "lag_damper_loads"]
 
@@ -133,7 +134,7 @@ def _link_loads(
     d = pose.tip + arm_hub - ground
     dist = np.sqrt(np.einsum("ni,ni->n", d, d))
     f = -(stiffness * (dist - length) / dist)[:, None] * d
-    return f, np.cross(arm_hub, f)
+    return f, cross(arm_hub, f)
 
 
 def _torque_tube_moment(

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "angles_from_rotation",
+    "cross",
     "angular_velocity_matrix",
     "rot1",
     "rot2",
@@ -51,8 +52,29 @@ Array = NDArray[Any]
 
 def _stack33(rows: list[list[Any]]) -> Array:
     """Stack nine broadcastable entries into an array of shape ``(..., 3, 3)``."""
-    entries = np.broadcast_arrays(*[np.asarray(e) for row in rows for e in row])
-    return np.stack(entries, axis=-1).reshape((*entries[0].shape, 3, 3))
+    entries = [np.asarray(e) for row in rows for e in row]
+    shape = np.broadcast_shapes(*(e.shape for e in entries))
+    out = np.empty((*shape, 9), dtype=np.result_type(*entries))
+    for k, e in enumerate(entries):
+        out[..., k] = e
+    return out.reshape((*shape, 3, 3))
+
+
+def cross(a: ArrayLike, b: ArrayLike) -> Array:
+    """Return the cross product ``a x b`` over the last axis, broadcasting the others.
+
+    Same result as :func:`numpy.cross` for 3-vectors, without its axis bookkeeping
+    (which dominates for the small batches of the stage functions).
+    """
+    a, b = np.asarray(a), np.asarray(b)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    shape = np.broadcast_shapes(a.shape, b.shape)
+    out = np.empty(shape, dtype=np.result_type(a, b))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
 
 
 def rot1(a: ArrayLike) -> Array:
@@ -121,7 +143,17 @@ def rotation_from_angles(zeta: ArrayLike, beta: ArrayLike, theta: ArrayLike) -> 
     >>> bool(C[2, 0] > 0)
     True
     """
-    return rot3(zeta) @ rot2(-np.asarray(beta)) @ rot1(theta)
+    cz, sz = np.cos(zeta), np.sin(zeta)
+    cb, sb = np.cos(beta), np.sin(beta)
+    ct, st = np.cos(theta), np.sin(theta)
+    # The product R3(zeta) R2(-beta) R1(theta) written out (one array, not three).
+    return _stack33(
+        [
+            [cz * cb, -sz * ct - cz * sb * st, sz * st - cz * sb * ct],
+            [sz * cb, cz * ct - sz * sb * st, -cz * st - sz * sb * ct],
+            [sb, cb * st, cb * ct],
+        ]
+    )
 
 
 def angles_from_rotation(C: ArrayLike) -> tuple[float, float, float]:
