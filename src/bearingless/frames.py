@@ -35,8 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "angles_from_rotation",
-    "cross",
     "angular_velocity_matrix",
+    "cross",
     "rot1",
     "rot2",
     "rot3",
