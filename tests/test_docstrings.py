@@ -115,3 +115,22 @@ def test_public_api_is_documented(module_name: str) -> None:
         elif inspect.isfunction(obj) or inspect.isbuiltin(obj):
             problems += _check_function(qualified, obj)
     assert not problems, "\n".join(problems)
+
+
+ALL_MODULES = sorted(
+    info.name
+    for info in pkgutil.walk_packages(bearingless.__path__, "bearingless.")
+    if info.name != "bearingless.__main__"
+)
+
+
+@pytest.mark.parametrize("module_name", ["bearingless", *ALL_MODULES])
+def test_examples_in_docstrings_run(module_name: str) -> None:
+    import doctest
+
+    module = importlib.import_module(module_name)
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS, report=False)
+    assert result.failed == 0, (
+        f"{result.failed} of {result.attempted} examples fail: "
+        f"pytest --doctest-modules {module.__file__}"
+    )
