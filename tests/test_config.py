@@ -139,6 +139,15 @@ def test_configuration_is_frozen(nominal: Config) -> None:
         nominal.rotor.blades = 5  # type: ignore[misc]
 
 
+def test_configuration_pickles() -> None:
+    # sweeps send configurations to worker processes
+    import pickle
+
+    cfg = config_from_dict(NON_DEFAULT)
+    assert pickle.loads(pickle.dumps(cfg)) == cfg
+    assert hash(pickle.loads(pickle.dumps(cfg))) == hash(cfg)
+
+
 def test_int_is_stored_as_float() -> None:
     cfg = config_from_dict({"flexbeam": {"length": 1}})
     assert type(cfg.flexbeam.length) is float
@@ -321,7 +330,12 @@ BAD_VALUES = [
     ("flexbeam.length", -0.5, r"flexbeam\.length = -0\.5 m: must be > 0$"),
     ("flexbeam.length", NAN, r"flexbeam\.length = nan m: must be finite and > 0$"),
     ("flexbeam.length", INF, r"flexbeam\.length = inf m: must be finite and > 0$"),
-    ("flexbeam.length", 10**400, r"flexbeam\.length = .*: must be a finite number, > 0$"),
+    (
+        "flexbeam.length",
+        10**400,
+        r"flexbeam\.length = 100000000000\.\.\.\(401 digits\) m: must be a "
+        r"finite number, > 0$",
+    ),
     ("flexbeam.length", [0.5], r"flexbeam\.length = \[0\.5\] m: must be a number in m, > 0$"),
     ("flexbeam.axial_stiffness", 0.0, r"flexbeam\.axial_stiffness = 0\.0 N: must be > 0$"),
     ("flexbeam.flap_stiffness", -1.0, r"flexbeam\.flap_stiffness = -1\.0 N m\^2: must be > 0$"),
@@ -844,6 +858,12 @@ def test_override(override: str, path: str, expected: Any) -> None:
 def test_overrides_together_and_resolved_defaults() -> None:
     cfg = load_config("nominal", ["control.system=pitch_link", "control.pitch_link_stiffness=1e5"])
     assert cfg.control.system == "pitch_link"
+    with pytest.raises(
+        ConfigError,
+        match=r"\(preset 'nominal' with --set rotor\.blades=5 "
+        r"--set control\.system=pitch_link\)$",
+    ):
+        load_config("nominal", ["rotor.blades=5", "control.system=pitch_link"])
     # the preset gives mass_center explicitly, so it stays; a file without it follows L
     cfg = config_from_dict({"blade": {"length": 5.0}})
     assert cfg.blade.mass_center == 2.5

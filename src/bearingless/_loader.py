@@ -294,7 +294,7 @@ def load_config(
     for text in overrides:
         section, name, value = parse_override(text)
         merged.setdefault(section, {})[name] = value
-    return config_from_dict(merged, f"{source} with --set {' '.join(overrides)}")
+    return config_from_dict(merged, f"{source} with " + " ".join(f"--set {o}" for o in overrides))
 
 
 def read_meta(path_or_preset: str | os.PathLike[str] = "nominal") -> dict[str, Any]:

@@ -51,6 +51,8 @@ def show(value: Any, unit: str = "") -> str:
     """
     if _is_number(value):
         text = repr(int(value)) if isinstance(value, numbers.Integral) else _float_text(value)
+        if len(text) > 40:  # an integer of hundreds of digits
+            text = f"{text[:12]}...({len(text)} digits)"
         return f"{text} {unit}" if unit else text
     if isinstance(value, list | tuple) and value and all(_is_number(v) for v in value):
         text = "[" + ", ".join(show(v) for v in value) + "]"

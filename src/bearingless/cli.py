@@ -319,13 +319,12 @@ def _cmd_flexbeam(args: argparse.Namespace) -> int:
         "iterations": sol.iterations,
         "residual": sol.residual,
     }
-    plain = json_document(data, cfg)
     if args.out is not None:
         _write(args.out, data, cfg)
     if args.json:
         print(to_json(data, cfg), end="")
     else:
-        print(_flexbeam_table(plain, cfg, _source(args)))
+        print(_flexbeam_table(json_document(data), cfg, _source(args)))
     return 0
 
 
