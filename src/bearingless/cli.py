@@ -86,14 +86,9 @@ def _add_config_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_output_arguments(p: argparse.ArgumentParser) -> None:
+def _add_output_arguments(p: argparse.ArgumentParser, out_help: str) -> None:
     p.add_argument("--json", action="store_true", help="print JSON on stdout instead of a table")
-    p.add_argument(
-        "--out",
-        metavar="FILE",
-        type=Path,
-        help="also write the result to FILE (.csv: a table, otherwise JSON)",
-    )
+    p.add_argument("--out", metavar="FILE", type=Path, help=out_help)
 
 
 def _load(args: argparse.Namespace) -> Config:
@@ -202,7 +197,9 @@ def _add_analyze(subparsers: Any) -> None:
         "modes as a table, or JSON (schema in docs/cli.md).",
     )
     _add_config_arguments(p)
-    _add_output_arguments(p)
+    _add_output_arguments(
+        p, "also write the result to FILE (.csv: the modes table, otherwise JSON)"
+    )
 
 
 _MODE_COLUMNS = ("label", "sigma", "omega", "damping_ratio", "frequency_per_rev")
@@ -252,7 +249,7 @@ def _add_flexbeam(subparsers: Any) -> None:
         metavar=("MX", "MY", "MZ"),
         help="tip moment about the tip [N m] (default 0 0 0)",
     )
-    _add_output_arguments(p)
+    _add_output_arguments(p, "also write the JSON to FILE")
 
 
 def _finite3(option: str, values: Sequence[float], unit: str) -> list[float]:
