@@ -1,28 +1,36 @@
-r"""Compiled kernels of the flexbeam shooting method (numba, float64, no Python objects).
+r"""Compiled kernels of the flexbeam multiple-shooting method (numba, float64).
 
-The public interface is :mod:`bearingless.flexbeam`; this module holds only the inner
-loops that must run compiled to meet the speed target (one equilibrium plus its exact
-tangent in well under 2 ms).
+The public interface is :mod:`bearingless.flexbeam`; this module holds the inner loops
+that must run compiled to meet the speed target (one equilibrium plus its exact tangent
+in well under 2 ms). No Python objects inside.
 
 The initial-value problem along the flexbeam (undeformed arc length ``s`` [m], hub
-components, [H79] "Flexbeam Equilibrium Deflections", steps 4-5):
+components, [H79] "Flexbeam Equilibrium Deflections", steps 4-5), with the tip force
+``F`` constant along the massless beam:
 
 .. math::
-    m(s) = M_R - r(s) \times F, \qquad
     \kappa = D^{-1} C^T m, \qquad
     r' = C e_1 \left(1 + \frac{F \cdot C e_1}{EA}\right), \qquad
-    C' = C [\kappa]_\times,
+    C' = C [\kappa]_\times, \qquad
+    m' = F \times r',
 
-with ``r(0) = 0``, ``C(0) = C_hub_root``, ``D = diag(GJ, EI_flap, EI_lag)``. The state
-``y = (r, C)`` has 12 components (``C`` row-major). An explicit Runge-Kutta scheme with a
-fixed tableau integrates it on a given grid, and propagates with it the forward-mode
-sensitivities ``Y = dy/dp`` with respect to the parameters ``p = (F, M_R)``: the
-variational equations are integrated by the *same* stages, which is exactly the
-derivative of the discrete map (explicit RK commutes with differentiation), so every
-Jacobian below is exact for the discrete equations.
+``D = diag(GJ, EI_flap, EI_lag)``, ``m`` the internal moment about ``r(s)``; so
+``m(s) = M_R - r(s) \times F`` (an invariant an explicit RK scheme keeps exactly, being
+linear). The state ``y = (r, C, m)`` has 15 components (``C`` row-major).
 
-Symbols follow the docstring above: ``F`` tip force [N], ``MR`` internal moment at the
-root [N m], ``C0`` = ``C_hub_root``, ``EA, GJ, EIf, EIl`` [N, N m^2].
+Multiple shooting: the grid is cut into ``S`` segments; the unknowns are the root moment
+``m_0 = M_R``, the state ``(r_i, C_i, m_i)`` at each interior segment node (the rotation
+updated multiplicatively, ``C_i <- exp([dtheta]x) C_i``) and, for a pose, ``F``. Each
+segment is integrated by a fixed-step explicit Runge-Kutta scheme together with its
+forward-mode sensitivities to ``(theta_i, m_i, F)``: the same stages integrate the
+variational equations, which is exactly the derivative of the discrete map (explicit RK
+commutes with differentiation), so every Jacobian here is exact for the discrete
+equations. ``S = 1`` is plain shooting from the root; more segments keep Newton's basin
+wide when tension makes the problem stiff (modes ``exp(+-k s)``, ``k = sqrt(T/EI)``).
+
+Symbols: ``F`` tip force [N], ``MR`` = ``m_0`` [N m], ``C0`` = ``C_hub_root``,
+``EA, GJ, EIf, EIl`` [N, N m^2] and their reciprocals ``iEA, ...``; ``cm = l / EI_min``
+[1/(N m)] turns moments into rotations for the scaled residuals.
 """
 
 from __future__ import annotations
@@ -38,19 +46,26 @@ __all__ = [
     "RK4",
     "RK6",
     "RK8",
+    "apply_step",
+    "assemble",
     "integrate",
-    "newton_loads",
-    "newton_pose",
+    "integrate_segments",
+    "newton",
+    "stiffness",
 ]
 
 _Fn = TypeVar("_Fn", bound=Callable[..., Any])
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-#: Number of components of the state ``(r, C)``.
-N_STATE = 12
-#: Newton status codes returned by the kernels.
+#: Components of the state ``(r, C, m)``.
+N_STATE = 15
+#: Sensitivity directions per segment: rotation ``theta`` (3), moment ``m`` (3), ``F`` (3).
+N_DIR = 9
+#: Newton status codes returned by :func:`newton`.
 CONVERGED, MAX_ITER, DIVERGED = 0, 1, 2
+#: Residual modes of :func:`newton`: tip moment given (dead loads) or tip pose given.
+LOADS, POSE = 0, 1
 
 
 def _jit(fn: _Fn) -> _Fn:
@@ -192,7 +207,6 @@ def _rhs(
     y: FloatArray,
     Y: FloatArray,
     F: FloatArray,
-    MR: FloatArray,
     P: FloatArray,
     iEA: float,
     iGJ: float,
@@ -201,28 +215,23 @@ def _rhs(
     f: FloatArray,
     fY: FloatArray,
 ) -> None:
-    """Evaluate ``f = y'`` and ``fY = (dy/dp)'`` for the directions in the columns of ``P``.
+    """Evaluate ``f = y'`` and ``fY = (dy/dp)'`` for the sensitivity rows of ``Y`` (nd, 15).
 
-    ``P`` (6, nd) holds the parameter direction ``(dF, dM_R)`` of each row of ``Y`` (nd, 12);
-    ``iEA, iGJ, iEIf, iEIl`` are the compliances ``1/EA`` [1/N] and ``1/EI`` [1/(N m^2)].
+    ``P`` (3, nd) holds the force direction ``dF`` of each row of ``Y``; ``iEA, iGJ,
+    iEIf, iEIl`` are the compliances ``1/EA`` [1/N] and ``1/EI`` [1/(N m^2)].
     """
-    r0, r1, r2 = y[0], y[1], y[2]
     c00, c01, c02 = y[3], y[4], y[5]
     c10, c11, c12 = y[6], y[7], y[8]
     c20, c21, c22 = y[9], y[10], y[11]
+    m0, m1, m2 = y[12], y[13], y[14]
     F0, F1, F2 = F[0], F[1], F[2]
-    # internal moment about r(s): m = M_R - r x F  (tip loads only, [H79] step 3)
-    m0 = MR[0] - (r1 * F2 - r2 * F1)
-    m1 = MR[1] - (r2 * F0 - r0 * F2)
-    m2 = MR[2] - (r0 * F1 - r1 * F0)
     # material curvature k = D^-1 C^T m
     k0 = (c00 * m0 + c10 * m1 + c20 * m2) * iGJ
     k1 = (c01 * m0 + c11 * m1 + c21 * m2) * iEIf
     k2 = (c02 * m0 + c12 * m1 + c22 * m2) * iEIl
     ext = 1.0 + (F0 * c00 + F1 * c10 + F2 * c20) * iEA
-    f[0] = c00 * ext
-    f[1] = c10 * ext
-    f[2] = c20 * ext
+    t0, t1, t2 = c00 * ext, c10 * ext, c20 * ext
+    f[0], f[1], f[2] = t0, t1, t2
     # C' = C [k]x, column by column: C (k x e_b)
     f[3] = c01 * k2 - c02 * k1
     f[4] = -c00 * k2 + c02 * k0
@@ -233,23 +242,24 @@ def _rhs(
     f[9] = c21 * k2 - c22 * k1
     f[10] = -c20 * k2 + c22 * k0
     f[11] = c20 * k1 - c21 * k0
+    # m' = F x r'
+    f[12] = F1 * t2 - F2 * t1
+    f[13] = F2 * t0 - F0 * t2
+    f[14] = F0 * t1 - F1 * t0
     for j in range(Y.shape[0]):
         dF0, dF1, dF2 = P[0, j], P[1, j], P[2, j]
-        dr0, dr1, dr2 = Y[j, 0], Y[j, 1], Y[j, 2]
         d00, d01, d02 = Y[j, 3], Y[j, 4], Y[j, 5]
         d10, d11, d12 = Y[j, 6], Y[j, 7], Y[j, 8]
         d20, d21, d22 = Y[j, 9], Y[j, 10], Y[j, 11]
-        # dm = dM_R - dr x F - r x dF
-        dm0 = P[3, j] - (dr1 * F2 - dr2 * F1) - (r1 * dF2 - r2 * dF1)
-        dm1 = P[4, j] - (dr2 * F0 - dr0 * F2) - (r2 * dF0 - r0 * dF2)
-        dm2 = P[5, j] - (dr0 * F1 - dr1 * F0) - (r0 * dF1 - r1 * dF0)
+        dm0, dm1, dm2 = Y[j, 12], Y[j, 13], Y[j, 14]
         dk0 = (d00 * m0 + d10 * m1 + d20 * m2 + c00 * dm0 + c10 * dm1 + c20 * dm2) * iGJ
         dk1 = (d01 * m0 + d11 * m1 + d21 * m2 + c01 * dm0 + c11 * dm1 + c21 * dm2) * iEIf
         dk2 = (d02 * m0 + d12 * m1 + d22 * m2 + c02 * dm0 + c12 * dm1 + c22 * dm2) * iEIl
         dext = (dF0 * c00 + dF1 * c10 + dF2 * c20 + F0 * d00 + F1 * d10 + F2 * d20) * iEA
-        fY[j, 0] = d00 * ext + c00 * dext
-        fY[j, 1] = d10 * ext + c10 * dext
-        fY[j, 2] = d20 * ext + c20 * dext
+        dt0 = d00 * ext + c00 * dext
+        dt1 = d10 * ext + c10 * dext
+        dt2 = d20 * ext + c20 * dext
+        fY[j, 0], fY[j, 1], fY[j, 2] = dt0, dt1, dt2
         fY[j, 3] = d01 * k2 - d02 * k1 + c01 * dk2 - c02 * dk1
         fY[j, 4] = -d00 * k2 + d02 * k0 - c00 * dk2 + c02 * dk0
         fY[j, 5] = d00 * k1 - d01 * k0 + c00 * dk1 - c01 * dk0
@@ -259,6 +269,9 @@ def _rhs(
         fY[j, 9] = d21 * k2 - d22 * k1 + c21 * dk2 - c22 * dk1
         fY[j, 10] = -d20 * k2 + d22 * k0 - c20 * dk2 + c22 * dk0
         fY[j, 11] = d20 * k1 - d21 * k0 + c20 * dk1 - c21 * dk0
+        fY[j, 12] = dF1 * t2 - dF2 * t1 + F1 * dt2 - F2 * dt1
+        fY[j, 13] = dF2 * t0 - dF0 * t2 + F2 * dt0 - F0 * dt2
+        fY[j, 14] = dF0 * t1 - dF1 * t0 + F0 * dt1 - F1 * dt0
 
 
 @_jit
@@ -270,14 +283,15 @@ def integrate(
     A: FloatArray,
     b: FloatArray,
     c: FloatArray,
-    C0: FloatArray,
+    i0: int,
+    i1: int,
+    y: FloatArray,
     F: FloatArray,
-    MR: FloatArray,
+    Y: FloatArray,
     P: FloatArray,
     ys: FloatArray,
-    Y: FloatArray,
 ) -> None:
-    """Integrate the state and its sensitivities from the clamped root to the tip.
+    """Integrate the state and its sensitivities from node ``i0`` to node ``i1``.
 
     Parameters
     ----------
@@ -290,30 +304,27 @@ def integrate(
         [N, N m^2], linearly interpolated at the stage points.
     A, b, c
         Explicit Runge-Kutta tableau.
-    C0
-        ``C_hub_root`` [-].
-    F, MR
-        Tip force [N] and internal moment at the root [N m], hub components.
-    P
-        (6, nd) parameter directions ``(dF, dM_R)`` to differentiate along.
-    ys
-        Output (n + 1, 12): the state ``(r, C)`` at the nodes.
+    i0, i1
+        First and last node of the segment.
+    y
+        (15,) state ``(r, C, m)`` at node ``i0``, overwritten with the state at ``i1``.
+    F
+        Tip force [N], hub components.
     Y
-        Output (nd, 12): ``d(r, C)/dp`` at the tip along the columns of ``P``.
+        (nd, 15) sensitivities at ``i0``, overwritten with those at ``i1``.
+    P
+        (3, nd) force direction ``dF`` of each sensitivity row.
+    ys
+        (n + 1, 15) output: the state at nodes ``i0 .. i1``.
     """
     ns = b.shape[0]
-    nd = P.shape[1]
+    nd = Y.shape[0]
     K = np.empty((ns, N_STATE))
     KY = np.empty((ns, nd, N_STATE))
     yt = np.empty(N_STATE)
     Yt = np.empty((nd, N_STATE))
-    y = np.zeros(N_STATE)
-    for a in range(3):
-        for q in range(3):
-            y[3 + 3 * a + q] = C0[a, q]
-    Y[:, :] = 0.0
-    ys[0, :] = y
-    for i in range(nodes.shape[0] - 1):
+    ys[i0, :] = y
+    for i in range(i0, i1):
         s0 = nodes[i]
         h = nodes[i + 1] - s0
         g = seg[i]
@@ -337,7 +348,7 @@ def integrate(
             GJ = tab[g, 1] + t * (tab[g + 1, 1] - tab[g, 1])
             EIf = tab[g, 2] + t * (tab[g + 1, 2] - tab[g, 2])
             EIl = tab[g, 3] + t * (tab[g + 1, 3] - tab[g, 3])
-            _rhs(yt, Yt, F, MR, P, 1.0 / EA, 1.0 / GJ, 1.0 / EIf, 1.0 / EIl, K[j], KY[j])
+            _rhs(yt, Yt, F, P, 1.0 / EA, 1.0 / GJ, 1.0 / EIf, 1.0 / EIl, K[j], KY[j])
         for j in range(ns):
             bj = b[j]
             if bj != 0.0:
@@ -348,6 +359,33 @@ def integrate(
                     for e in range(N_STATE):
                         Y[d, e] += hb * KY[j, d, e]
         ys[i + 1, :] = y
+
+
+@_jit
+def _skew(v: FloatArray, out: FloatArray) -> None:
+    """Write ``[v]x``."""
+    out[0, 0], out[0, 1], out[0, 2] = 0.0, -v[2], v[1]
+    out[1, 0], out[1, 1], out[1, 2] = v[2], 0.0, -v[0]
+    out[2, 0], out[2, 1], out[2, 2] = -v[1], v[0], 0.0
+
+
+@_jit
+def _exp_so3(v: FloatArray, out: FloatArray) -> None:
+    """Write ``exp([v]x)`` (Rodrigues, with the series near ``v = 0``)."""
+    t2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    if t2 < 1e-8:
+        a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0
+        bb = 0.5 - t2 / 24.0 + t2 * t2 / 720.0
+    else:
+        th = np.sqrt(t2)
+        a = np.sin(th) / th
+        bb = (1.0 - np.cos(th)) / t2
+    S = np.empty((3, 3))
+    _skew(v, S)
+    for p in range(3):
+        for q in range(3):
+            SS = S[p, 0] * S[0, q] + S[p, 1] * S[1, q] + S[p, 2] * S[2, q]
+            out[p, q] = (1.0 if p == q else 0.0) + a * S[p, q] + bb * SS
 
 
 @_jit
@@ -365,20 +403,18 @@ def _log_so3(R: FloatArray, out: FloatArray) -> None:
     elif np.pi - th > 1e-6:
         f = th / np.sin(th)
         out[0], out[1], out[2] = f * v0, f * v1, f * v2
-    else:
+    else:  # near pi: the axis from the symmetric part
         k = 0
         for q in range(1, 3):
             if R[q, q] > R[k, k]:
                 k = q
         bkk = np.sqrt(0.5 * (R[k, k] + 1.0))
-        s = 1.0
         ax = np.empty(3)
         for q in range(3):
-            ax[q] = 0.5 * (R[q, k] + R[k, q]) / (2.0 * bkk) if q != k else bkk
-        if ax[0] * v0 + ax[1] * v1 + ax[2] * v2 < 0.0:
-            s = -1.0
+            ax[q] = 0.25 * (R[q, k] + R[k, q]) / bkk if q != k else bkk
+        sgn = -1.0 if ax[0] * v0 + ax[1] * v1 + ax[2] * v2 < 0.0 else 1.0
         for q in range(3):
-            out[q] = s * th * ax[q]
+            out[q] = sgn * th * ax[q]
 
 
 @_jit
@@ -390,25 +426,29 @@ def _dlog_inv_left(phi: FloatArray, out: FloatArray) -> None:
     else:
         th = np.sqrt(t2)
         g = (1.0 - 0.5 * th * np.sin(th) / (1.0 - np.cos(th))) / t2
-    S = np.zeros((3, 3))
-    S[0, 1], S[0, 2], S[1, 2] = -phi[2], phi[1], -phi[0]
-    S[1, 0], S[2, 0], S[2, 1] = phi[2], -phi[1], phi[0]
-    for a in range(3):
+    S = np.empty((3, 3))
+    _skew(phi, S)
+    for p in range(3):
         for q in range(3):
-            SS = S[a, 0] * S[0, q] + S[a, 1] * S[1, q] + S[a, 2] * S[2, q]
-            out[a, q] = (1.0 if a == q else 0.0) - 0.5 * S[a, q] + g * SS
+            SS = S[p, 0] * S[0, q] + S[p, 1] * S[1, q] + S[p, 2] * S[2, q]
+            out[p, q] = (1.0 if p == q else 0.0) - 0.5 * S[p, q] + g * SS
 
 
 @_jit
-def _cross(u: FloatArray, v: FloatArray, out: FloatArray) -> None:
-    """Write ``u x v``."""
-    out[0] = u[1] * v[2] - u[2] * v[1]
-    out[1] = u[2] * v[0] - u[0] * v[2]
-    out[2] = u[0] * v[1] - u[1] * v[0]
+def _spin(y_end: FloatArray, Yrow: FloatArray, out: FloatArray) -> None:
+    r"""Write :math:`\mathrm{unskew}(dC\, C^T)`: the hub-frame rotation increment of ``dC``."""
+    W = np.zeros((3, 3))
+    for p in range(3):
+        for q in range(3):
+            for e in range(3):
+                W[p, q] += Yrow[3 + 3 * p + e] * y_end[3 + 3 * q + e]
+    out[0] = 0.5 * (W[2, 1] - W[1, 2])
+    out[1] = 0.5 * (W[0, 2] - W[2, 0])
+    out[2] = 0.5 * (W[1, 0] - W[0, 1])
 
 
 @_jit
-def newton_loads(
+def integrate_segments(
     nodes: FloatArray,
     seg: IntArray,
     st: FloatArray,
@@ -416,117 +456,314 @@ def newton_loads(
     A: FloatArray,
     b: FloatArray,
     c: FloatArray,
-    C0: FloatArray,
+    sn: IntArray,
+    Rs: FloatArray,
+    Cs: FloatArray,
+    Ms: FloatArray,
     F: FloatArray,
-    M: FloatArray,
-    MR: FloatArray,
-    scale: float,
+    moment_dirs: bool,
+    force_dirs: bool,
+    ys: FloatArray,
+    yend: FloatArray,
+    Yend: FloatArray,
+) -> None:
+    """Integrate every segment from its start state ``(Rs[k], Cs[k], Ms[k])``.
+
+    Writes the node states ``ys``, the segment end states ``yend`` (S, 15) and the end
+    sensitivities ``Yend`` (S, 9, 15), rows ``0-2`` to the start rotation ``theta_k``
+    (``dC = [e_j]x C_k``; none for the clamped root segment), ``3-5`` to the start
+    moment ``m_k`` and ``6-8`` to ``F``. ``moment_dirs`` and ``force_dirs`` select the
+    groups computed; the other rows of ``Yend`` are left as they were.
+    """
+    S = sn.shape[0] - 1
+    y = np.empty(N_STATE)
+    E = np.empty((3, 3))
+    ev = np.zeros(3)
+    for k in range(S):
+        first = 0 if k > 0 else 3  # no rotation unknown at the clamped root
+        nd = 0
+        if moment_dirs:
+            nd += 6 - first
+        if force_dirs:
+            nd += 3
+        Y = np.zeros((nd, N_STATE))
+        P = np.zeros((3, nd))
+        rows = np.empty(nd, dtype=np.int64)
+        d = 0
+        if moment_dirs:
+            for j in range(first, 6):
+                rows[d] = j
+                if j < 3:  # dC = [e_j]x C_k
+                    ev[:] = 0.0
+                    ev[j] = 1.0
+                    _skew(ev, E)
+                    for p in range(3):
+                        for q in range(3):
+                            Y[d, 3 + 3 * p + q] = (
+                                E[p, 0] * Cs[k, 0, q]
+                                + E[p, 1] * Cs[k, 1, q]
+                                + E[p, 2] * Cs[k, 2, q]
+                            )
+                else:
+                    Y[d, 12 + j - 3] = 1.0
+                d += 1
+        if force_dirs:
+            for j in range(3):
+                rows[d] = 6 + j
+                P[j, d] = 1.0
+                d += 1
+        for q in range(3):
+            y[q] = Rs[k, q]
+            y[12 + q] = Ms[k, q]
+            for p in range(3):
+                y[3 + 3 * q + p] = Cs[k, q, p]
+        integrate(nodes, seg, st, tab, A, b, c, sn[k], sn[k + 1], y, F, Y, P, ys)
+        yend[k, :] = y
+        for d in range(nd):
+            Yend[k, rows[d], :] = Y[d, :]
+
+
+@_jit
+def assemble(
+    sn: IntArray,
+    Rs: FloatArray,
+    Cs: FloatArray,
+    Ms: FloatArray,
+    yend: FloatArray,
+    Yend: FloatArray,
+    mode: int,
+    M_tip: FloatArray,
+    r_t: FloatArray,
+    C_t: FloatArray,
+    length: float,
+    cm: float,
+    Rv: FloatArray,
+    J: FloatArray,
+) -> None:
+    """Write the scaled residual ``Rv`` and Jacobian ``J`` of the multiple-shooting system.
+
+    Unknowns (columns): ``m_0``; per interior node ``(r_i, theta_i, m_i)``; ``F`` in
+    ``POSE`` mode. Residuals (rows): per interior node the continuity of ``r``, ``C``
+    (``log(C_end C_i^T)``) and ``m``; at the tip ``m_end - M`` (``LOADS``) or
+    ``(r_end - r_t, log(C_end C_t^T))`` (``POSE``). Rows are made nondimensional by
+    ``1/l`` (positions) and ``cm`` (moments), columns by the units ``l`` (positions),
+    ``1/cm`` (moments) and ``1/(cm l)`` (force), so ``Rv`` and ``J`` are unit-free.
+    """
+    S = sn.shape[0] - 1
+    n = J.shape[0]
+    J[:, :] = 0.0
+    units = np.ones(n)
+    scale = np.ones(n)
+    units[0:3] = 1.0 / cm
+    for i in range(1, S):
+        base = 3 + 9 * (i - 1)
+        units[base : base + 3] = length
+        units[base + 6 : base + 9] = 1.0 / cm
+    for k in range(S - 1):
+        scale[9 * k : 9 * k + 3] = 1.0 / length
+        scale[9 * k + 6 : 9 * k + 9] = cm
+    tip = 9 * (S - 1)
+    if mode == POSE:
+        units[n - 3 : n] = 1.0 / (cm * length)
+        scale[tip : tip + 3] = 1.0 / length
+    else:
+        scale[tip : tip + 3] = cm
+    rho = np.empty(3)
+    Jl = np.empty((3, 3))
+    Rm = np.empty((3, 3))
+    Ce = np.empty((3, 3))
+    dpsi = np.empty(3)
+    for k in range(S):
+        last = k == S - 1
+        row = 9 * k
+        # residual blocks fed by this segment end: position, rotation, moment rows
+        r_row = row if (not last or mode == POSE) else -1
+        c_row = row + 3 if (not last or mode == POSE) else -1
+        m_row = row + 6 if not last else (row if mode == LOADS else -1)
+        for p in range(3):
+            for q in range(3):
+                Ce[p, q] = yend[k, 3 + 3 * p + q]
+        if r_row >= 0:
+            Rm[:, :] = Ce @ (Cs[k + 1].T if not last else C_t.T)
+            _log_so3(Rm, rho)
+            _dlog_inv_left(rho, Jl)
+            for q in range(3):
+                Rv[r_row + q] = yend[k, q] - (Rs[k + 1, q] if not last else r_t[q])
+                Rv[c_row + q] = rho[q]
+        if m_row >= 0:
+            for q in range(3):
+                Rv[m_row + q] = yend[k, 12 + q] - (Ms[k + 1, q] if not last else M_tip[q])
+        if not last:  # minus the next node's unknowns
+            base = 3 + 9 * k
+            JR = Jl @ Rm  # d rho = J_l^-1 (dpsi_end - R dtheta_next)
+            for p in range(3):
+                J[r_row + p, base + p] = -1.0
+                J[m_row + p, base + 6 + p] = -1.0
+                for q in range(3):
+                    J[c_row + p, base + 3 + q] = -JR[p, q]
+        if k > 0 and r_row >= 0:  # the start position shifts the segment rigidly
+            base = 3 + 9 * (k - 1)
+            for q in range(3):
+                J[r_row + q, base + q] += 1.0
+        for j in range(N_DIR):  # the segment's own start unknowns and F
+            if j < 3:
+                if k == 0:
+                    continue
+                col = 3 + 9 * (k - 1) + 3 + j
+            elif j < 6:
+                col = (j - 3) if k == 0 else 3 + 9 * (k - 1) + 6 + (j - 3)
+            else:
+                if mode != POSE:
+                    continue
+                col = n - 3 + (j - 6)
+            if r_row >= 0:
+                _spin(yend[k], Yend[k, j], dpsi)
+                for p in range(3):
+                    J[r_row + p, col] += Yend[k, j, p]
+                    J[c_row + p, col] += (
+                        Jl[p, 0] * dpsi[0] + Jl[p, 1] * dpsi[1] + Jl[p, 2] * dpsi[2]
+                    )
+            if m_row >= 0:
+                for p in range(3):
+                    J[m_row + p, col] += Yend[k, j, 12 + p]
+    for p in range(n):
+        Rv[p] *= scale[p]
+        for q in range(n):
+            J[p, q] *= scale[p] * units[q]
+
+
+@_jit
+def apply_step(
+    dx: FloatArray,
+    S: int,
+    mode: int,
+    Rs: FloatArray,
+    Cs: FloatArray,
+    Ms: FloatArray,
+    F: FloatArray,
+    length: float,
+    cm: float,
+) -> None:
+    """Add the scaled Newton step ``dx`` to the unknowns (rotations multiplicatively)."""
+    E = np.empty((3, 3))
+    v = np.empty(3)
+    for q in range(3):
+        Ms[0, q] += dx[q] / cm
+    for i in range(1, S):
+        base = 3 + 9 * (i - 1)
+        for q in range(3):
+            Rs[i, q] += dx[base + q] * length
+            v[q] = dx[base + 3 + q]
+            Ms[i, q] += dx[base + 6 + q] / cm
+        _exp_so3(v, E)
+        Cs[i, :, :] = E @ Cs[i]
+    if mode == POSE:
+        n = dx.shape[0]
+        for q in range(3):
+            F[q] += dx[n - 3 + q] / (cm * length)
+
+
+@_jit
+def newton(
+    nodes: FloatArray,
+    seg: IntArray,
+    st: FloatArray,
+    tab: FloatArray,
+    A: FloatArray,
+    b: FloatArray,
+    c: FloatArray,
+    sn: IntArray,
+    mode: int,
+    Rs: FloatArray,
+    Cs: FloatArray,
+    Ms: FloatArray,
+    F: FloatArray,
+    M_tip: FloatArray,
+    r_t: FloatArray,
+    C_t: FloatArray,
+    cm: float,
     tol: float,
     max_iter: int,
     ys: FloatArray,
-    Y: FloatArray,
+    yend: FloatArray,
+    Yend: FloatArray,
 ) -> tuple[int, float, int]:
-    r"""Newton on the root moment for dead tip loads; ``MR`` is updated in place.
+    r"""Solve the multiple-shooting equations by Newton; the unknowns are updated in place.
 
-    Residual :math:`R(M_R) = M_R - r_{tip}(M_R) \times F - M` [N m], Jacobian
-    :math:`I + [F]_\times \partial r_{tip}/\partial M_R`; a step that increases
-    ``|R|`` is halved (at most 10 times). ``scale`` [1/(N m)] makes ``|R|`` a
-    nondimensional residual compared with ``tol``. On convergence the state at the
-    nodes is in ``ys`` and the full sensitivity ``d(r, C)/d(F, M_R)`` in ``Y`` (12, 6).
+    Parameters
+    ----------
+    sn
+        (S + 1,) node index of each segment boundary.
+    mode
+        ``LOADS``: ``F`` and the tip moment ``M_tip`` given; ``POSE``: the tip position
+        ``r_t`` and ``C_t = C_hub_tip`` given, ``F`` unknown.
+    Rs, Cs, Ms
+        (S, 3), (S, 3, 3), (S, 3): start position, rotation and moment of each segment;
+        ``Rs[0] = 0`` and ``Cs[0] = C_hub_root`` are the clamped root.
+    F
+        (3,) tip force [N].
+    cm
+        ``l / EI_min`` [1/(N m)].
+    tol, max_iter
+        Tolerance on the largest scaled residual [-], Newton iteration limit [-].
+    ys, yend, Yend
+        Outputs of the last evaluation (see :func:`integrate_segments`).
 
     Returns
     -------
     tuple
-        ``(iterations, residual, status)``, status ``CONVERGED``, ``MAX_ITER`` or
-        ``DIVERGED``.
+        ``(iterations, residual, status)``; a step that increases the residual 2-norm
+        is halved (at most 10 times in a row).
     """
-    n = nodes.shape[0] - 1
-    P3 = np.zeros((6, 3))
-    for q in range(3):
-        P3[3 + q, q] = 1.0
-    Y3 = np.empty((3, N_STATE))
-    R = np.empty(3)
-    rxF = np.empty(3)
-    MR_old = MR.copy()
-    step = np.zeros(3)
-    J = np.empty((3, 3))
-    res_old = np.inf
+    S = sn.shape[0] - 1
+    length = nodes[nodes.shape[0] - 1]
+    n = 9 * S - 6 if mode == LOADS else 9 * S - 3
+    Rv = np.empty(n)
+    J = np.empty((n, n))
+    Rs0, Cs0, Ms0, F0 = Rs.copy(), Cs.copy(), Ms.copy(), F.copy()
+    step = np.zeros(n)
+    norm_old = np.inf
     halvings = 0
     iters = 0
     status = MAX_ITER
     res = np.inf
     while True:
-        integrate(nodes, seg, st, tab, A, b, c, C0, F, MR, P3, ys, Y3)
-        _cross(ys[n, 0:3], F, rxF)
+        integrate_segments(
+            nodes, seg, st, tab, A, b, c, sn, Rs, Cs, Ms, F, True, mode == POSE, ys, yend, Yend
+        )
+        assemble(sn, Rs, Cs, Ms, yend, Yend, mode, M_tip, r_t, C_t, length, cm, Rv, J)
         res = 0.0
-        for q in range(3):
-            R[q] = MR[q] - rxF[q] - M[q]
-            res = max(res, abs(R[q]) * scale)
-        if not np.isfinite(res):
-            res = np.inf
+        norm = 0.0
+        for q in range(n):
+            res = max(res, abs(Rv[q]))
+            norm += Rv[q] * Rv[q]
+        if not np.isfinite(norm):
+            res = norm = np.inf  # max() would drop a NaN
         if res <= tol:
             status = CONVERGED
             break
         if iters >= max_iter:
             break
         iters += 1
-        if res >= res_old:
-            # the full step made things worse: backtrack along it
+        if norm >= norm_old:  # the step made things worse: backtrack along it
             halvings += 1
             if halvings > 10:
                 status = DIVERGED
                 break
-            for q in range(3):
-                step[q] *= 0.5
-                MR[q] = MR_old[q] + step[q]
+            step *= 0.5
+            Rs[:], Cs[:], Ms[:], F[:] = Rs0, Cs0, Ms0, F0
+            apply_step(step, S, mode, Rs, Cs, Ms, F, length, cm)
             continue
         halvings = 0
-        res_old = res
-        # J = I + [F]x dr_tip/dM_R
-        for a in range(3):
-            for q in range(3):
-                J[a, q] = 0.0
-            J[a, a] = 1.0
-        for q in range(3):
-            J[0, q] += F[1] * Y3[q, 2] - F[2] * Y3[q, 1]
-            J[1, q] += F[2] * Y3[q, 0] - F[0] * Y3[q, 2]
-            J[2, q] += F[0] * Y3[q, 1] - F[1] * Y3[q, 0]
-        step[:] = np.linalg.solve(J, -R)
-        MR_old[:] = MR
-        for q in range(3):
-            MR[q] += step[q]
-    if status == CONVERGED:
-        # the converged evaluation has d/dM_R; add d/dF at the same point
-        Y[3:6, :] = Y3
-        integrate(nodes, seg, st, tab, A, b, c, C0, F, MR, np.eye(6)[:, 0:3], ys, Y3)
-        Y[0:3, :] = Y3
+        norm_old = norm
+        step[:] = np.linalg.solve(J, -Rv)
+        Rs0[:], Cs0[:], Ms0[:], F0[:] = Rs, Cs, Ms, F
+        apply_step(step, S, mode, Rs, Cs, Ms, F, length, cm)
     return iters, res, status
 
 
 @_jit
-def pose_jacobian(y_tip: FloatArray, Y: FloatArray, G: FloatArray) -> None:
-    r"""Write ``G = d(u, phi)/d(F, M_R)`` from the tip state and sensitivities ``Y`` (nd, 12).
-
-    ``u`` rows are ``dr_tip``; ``phi`` rows are :math:`\mathrm{unskew}(dC\, C^T)`, the
-    hub-frame rotation increment of the tip (antisymmetric part, exact when ``C`` is
-    orthogonal).
-    """
-    for j in range(Y.shape[0]):
-        W = np.zeros((3, 3))
-        for a in range(3):
-            for q in range(3):
-                for e in range(3):
-                    W[a, q] += Y[j, 3 + 3 * a + e] * y_tip[3 + 3 * q + e]
-        G[0, j] = Y[j, 0]
-        G[1, j] = Y[j, 1]
-        G[2, j] = Y[j, 2]
-        G[3, j] = 0.5 * (W[2, 1] - W[1, 2])
-        G[4, j] = 0.5 * (W[0, 2] - W[2, 0])
-        G[5, j] = 0.5 * (W[1, 0] - W[0, 1])
-
-
-@_jit
-def newton_pose(
+def stiffness(
     nodes: FloatArray,
     seg: IntArray,
     st: FloatArray,
@@ -534,79 +771,63 @@ def newton_pose(
     A: FloatArray,
     b: FloatArray,
     c: FloatArray,
-    C0: FloatArray,
-    r_target: FloatArray,
-    C_target: FloatArray,
-    p: FloatArray,
-    tol: float,
-    max_iter: int,
+    sn: IntArray,
+    mode: int,
+    Rs: FloatArray,
+    Cs: FloatArray,
+    Ms: FloatArray,
+    F: FloatArray,
+    cm: float,
     ys: FloatArray,
-    Y: FloatArray,
-) -> tuple[int, float, int]:
-    r"""Newton on ``p = (F, M_R)`` so that the tip reaches a pose; ``p`` is updated in place.
+    yend: FloatArray,
+    Yend: FloatArray,
+    K: FloatArray,
+) -> None:
+    r"""Write the exact tip stiffness ``K = d(F, M)/d(u, phi)`` (6, 6) at a converged state.
 
-    Residual ``((r_tip - r_target) / l, log(C_hub_tip C_target^T))`` [-], with
-    ``C_target`` the target ``C_hub_tip`` and ``l = nodes[-1]``; the rotation rows of
-    the Jacobian carry :math:`J_l^{-1}` of the logarithm, so the iteration is exact
-    Newton even for a large rotation residual. Returns ``(iterations, residual,
-    status)`` as :func:`newton_loads`; ``ys`` and ``Y`` (6, 12) hold the last
-    evaluation.
+    ``mode`` is the mode the state was converged in: after ``LOADS`` only the force
+    sensitivities are integrated (the others are those of the converged evaluation).
+    Implicit function theorem on the ``POSE`` system with the target at the current
+    tip pose: :math:`J\, dx = -\partial R/\partial(u_t, \phi_t)`, then ``dF`` is the
+    force part of ``dx`` and ``dM = dm_end``.
     """
-    n = nodes.shape[0] - 1
-    length = nodes[n]
-    P6 = np.eye(6)
-    R = np.empty(6)
-    G = np.empty((6, 6))
-    Jinv = np.empty((3, 3))
-    rho = np.empty(3)
-    Cn = np.empty((3, 3))
-    p_old = p.copy()
-    step = np.zeros(6)
-    res_old = np.inf
-    halvings = 0
-    iters = 0
-    status = MAX_ITER
-    res = np.inf
-    while True:
-        integrate(nodes, seg, st, tab, A, b, c, C0, p[0:3], p[3:6], P6, ys, Y)
-        for a in range(3):
-            for q in range(3):
-                Cn[a, q] = ys[n, 3 + 3 * a + q]
-        _log_so3(Cn @ C_target.T, rho)
-        res = 0.0
+    S = sn.shape[0] - 1
+    length = nodes[nodes.shape[0] - 1]
+    if mode == LOADS:
+        integrate_segments(
+            nodes, seg, st, tab, A, b, c, sn, Rs, Cs, Ms, F, False, True, ys, yend, Yend
+        )
+    n = 9 * S - 3
+    Rv = np.empty(n)
+    J = np.empty((n, n))
+    r_t = yend[S - 1, 0:3].copy()
+    C_t = np.empty((3, 3))
+    for p in range(3):
         for q in range(3):
-            R[q] = (ys[n, q] - r_target[q]) / length
-            R[3 + q] = rho[q]
-            res = max(res, abs(R[q]), abs(rho[q]))
-        if not np.isfinite(res):
-            res = np.inf
-        if res <= tol:
-            status = CONVERGED
-            break
-        if iters >= max_iter:
-            break
-        iters += 1
-        if res >= res_old:
-            halvings += 1
-            if halvings > 10:
-                status = DIVERGED
-                break
-            for q in range(6):
-                step[q] *= 0.5
-                p[q] = p_old[q] + step[q]
-            continue
-        halvings = 0
-        res_old = res
-        pose_jacobian(ys[n], Y, G)
-        _dlog_inv_left(rho, Jinv)
-        for q in range(3):
-            G[q, :] /= length
-        for j in range(6):
-            g0, g1, g2 = G[3, j], G[4, j], G[5, j]
-            for q in range(3):
-                G[3 + q, j] = Jinv[q, 0] * g0 + Jinv[q, 1] * g1 + Jinv[q, 2] * g2
-        step[:] = np.linalg.solve(G, -R)
-        p_old[:] = p
-        for q in range(6):
-            p[q] += step[q]
-    return iters, res, status
+            C_t[p, q] = yend[S - 1, 3 + 3 * p + q]
+    assemble(sn, Rs, Cs, Ms, yend, Yend, POSE, F, r_t, C_t, length, cm, Rv, J)
+    B = np.zeros((n, 6))
+    tip = 9 * (S - 1)
+    for q in range(3):
+        B[tip + q, q] = 1.0 / length  # scaled -dR/du_t
+        B[tip + 3 + q, 3 + q] = 1.0  # -dR/dphi_t at R = I
+    X = np.linalg.solve(J, B)
+    # unscale: moments by 1/cm, positions by l, force by 1/(cm l)
+    for q in range(6):
+        for p in range(3):
+            K[p, q] = X[n - 3 + p, q] / (cm * length)
+        for p in range(3):
+            dm = 0.0
+            k = S - 1
+            for j in range(N_DIR):
+                if j < 3:
+                    if k == 0:
+                        continue
+                    dx = X[3 + 9 * (k - 1) + 3 + j, q]
+                elif j < 6:
+                    col = (j - 3) if k == 0 else 3 + 9 * (k - 1) + 6 + (j - 3)
+                    dx = X[col, q] / cm
+                else:
+                    dx = X[n - 3 + (j - 6), q] / (cm * length)
+                dm += Yend[k, j, 12 + p] * dx
+            K[3 + p, q] = dm

@@ -36,7 +36,7 @@ from __future__ import annotations
 import functools
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -44,7 +44,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _flexbeam_kernel as _k
 from .errors import ConfigError, ConvergenceError
-from .frames import rotation_from_angles, rotation_from_vector, skew, vector_from_rotation
+from .frames import rotation_from_angles, vector_from_rotation
 
 __all__ = [
     "FlexbeamProperties",
@@ -197,7 +197,8 @@ class _Grid:
     tab: Array
     C0: Array
     length: float
-    compliance: float  #: l / min(EA l^2, EI, GJ) [1/(N m)], scales the moment residual
+    cm: float  #: l / min(EA l^2, EI, GJ) [1/(N m)], turns moments into rotations
+    ei_bending: float  #: min(EI_flap, EI_lag) along the span [N m^2]
 
 
 @functools.lru_cache(maxsize=64)
@@ -226,7 +227,41 @@ def _grid(props: FlexbeamProperties, steps: int) -> _Grid:
     stiff_min = min(float(tab_a[:, 1:].min()), float(tab_a[:, 0].min()) * length**2)
     for a in (nodes, seg, st_a, tab_a):
         a.setflags(write=False)
-    return _Grid(nodes, seg, st_a, tab_a, props.C_hub_root, length, length / stiff_min)
+    C0 = props.C_hub_root
+    C0.setflags(write=False)
+    return _Grid(nodes, seg, st_a, tab_a, C0, length, length / stiff_min, float(tab_a[:, 2:].min()))
+
+
+#: Shooting segments per unit of ``k l = l sqrt(|F| / EI_min)``: Newton's basin for one
+#: segment shrinks like ``exp(-k l_segment)`` (the tensioned beam's growing modes).
+KL_PER_SEGMENT = 2.5
+
+
+def _segment_nodes(g: _Grid, force: float) -> NDArray[np.int64]:
+    """Return the node index of each segment boundary for a tip force magnitude [N]."""
+    n = g.nodes.size - 1
+    kl = g.length * np.sqrt(abs(force) / g.ei_bending)
+    return _split(n, int(min(n, max(1, np.ceil(kl / KL_PER_SEGMENT)))))
+
+
+@functools.lru_cache(maxsize=256)
+def _split(n: int, count: int) -> NDArray[np.int64]:
+    """Return ``count + 1`` node indices splitting ``n`` steps into near-equal segments."""
+    sn = np.unique(np.round(np.linspace(0, n, count + 1)).astype(np.int64))
+    sn.setflags(write=False)
+    return sn
+
+
+def _cross(a: Array, b: Array) -> Array:
+    """Return ``a x b`` along the last axis (``np.cross`` costs ~20 us a call)."""
+    return np.stack(
+        (
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ),
+        axis=-1,
+    )
 
 
 def _readonly(a: ArrayLike) -> Array:
@@ -237,7 +272,7 @@ def _readonly(a: ArrayLike) -> Array:
 
 @dataclass(frozen=True, slots=True)
 class FlexbeamSolution:
-    """Flexbeam equilibrium: tip loads, tip pose, root loads and the deformed shape.
+    """Flexbeam equilibrium: tip loads, tip pose, root loads, deformed shape, tangent.
 
     All vectors in hub components; arrays are read-only copies.
     """
@@ -251,11 +286,12 @@ class FlexbeamSolution:
     stations: Array  #: s at the integration nodes (n,) [m]
     positions: Array  #: r(s) relative to the root point (n, 3) [m]
     rotations: Array  #: C_hub_section(s) (n, 3, 3) [-]
-    iterations: int  #: Newton (or Levenberg-Marquardt) iterations [-]
+    internal_moments: Array  #: m(s), moment of the outboard part about r(s) (n, 3) [N m]
+    iterations: int  #: Newton (or Levenberg-Marquardt: integrations) iterations [-]
     residual: float  #: final nondimensional residual [-]
     steps: int  #: uniform integration steps (0: adaptive integration) [-]
-    #: d(u, phi)/d(F, M_R) (6, 6) of the discrete equations, None if not computed
-    sensitivity: Array | None = field(default=None)
+    #: exact K = d(F, M)/d(u, phi) (6, 6) [N/m, N, N, N m]; None if not computed
+    stiffness: Array | None = field(default=None)
 
     def __post_init__(self) -> None:
         for name in (
@@ -268,10 +304,11 @@ class FlexbeamSolution:
             "stations",
             "positions",
             "rotations",
+            "internal_moments",
         ):
             object.__setattr__(self, name, _readonly(getattr(self, name)))
-        if self.sensitivity is not None:
-            object.__setattr__(self, "sensitivity", _readonly(self.sensitivity))
+        if self.stiffness is not None:
+            object.__setattr__(self, "stiffness", _readonly(self.stiffness))
         object.__setattr__(self, "iterations", int(self.iterations))
         object.__setattr__(self, "residual", float(self.residual))
         object.__setattr__(self, "steps", int(self.steps))
@@ -302,30 +339,8 @@ def _fmt(v: ArrayLike) -> str:
     return "(" + ", ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float)) + ")"
 
 
-def _make_solution(
-    g: _Grid, F: Array, MR: Array, ys: Array, Y: Array, iters: int, res: float, steps: int
-) -> FlexbeamSolution:
-    """Assemble the solution from the converged shooting state and sensitivities."""
-    n = ys.shape[0] - 1
-    r_tip = ys[n, 0:3]
-    C_tip = ys[n, 3:12].reshape(3, 3)
-    G = np.empty((6, 6))
-    _k.pose_jacobian(ys[n], Y, G)
-    return FlexbeamSolution(
-        tip_force=F,
-        tip_moment=MR - np.cross(r_tip, F),
-        tip_displacement=r_tip - g.length * g.C0[:, 0],
-        tip_rotation=C_tip @ g.C0.T,
-        root_force=-F,
-        root_moment=-MR,
-        stations=g.nodes,
-        positions=ys[:, 0:3],
-        rotations=ys[:, 3:12].reshape(-1, 3, 3),
-        iterations=iters,
-        residual=res,
-        steps=steps,
-        sensitivity=G,
-    )
+def _log(C: ArrayLike) -> Array:
+    return np.asarray(vector_from_rotation(C), dtype=float)
 
 
 def _check_guess(guess: FlexbeamSolution | None) -> None:
@@ -333,33 +348,127 @@ def _check_guess(guess: FlexbeamSolution | None) -> None:
         raise TypeError(f"guess = {guess!r}: expected a FlexbeamSolution or None")
 
 
-#: Load-continuation increments: first fraction, smallest fraction before giving up.
-_FIRST_INCREMENT, _MIN_INCREMENT = 0.25, 1.0 / 4096.0
+class _Shooting:
+    """Multiple-shooting unknowns and work arrays on one grid (mutable, internal only)."""
+
+    def __init__(self, g: _Grid, sn: NDArray[np.int64]) -> None:
+        S = sn.size - 1
+        self.g, self.sn, self.S = g, sn, S
+        self.Rs = np.zeros((S, 3))
+        self.Cs = np.empty((S, 3, 3))
+        self.Ms = np.zeros((S, 3))
+        self.F = np.zeros(3)
+        self.ys = np.empty((g.nodes.size, _k.N_STATE))
+        self.yend = np.empty((S, _k.N_STATE))
+        self.Yend = np.zeros((S, _k.N_DIR, _k.N_STATE))
+
+    def start(self, F: Array, M: Array, guess: FlexbeamSolution | None) -> None:
+        """Set the unknowns from a guessed shape, moments by transferring ``(F, M)``."""
+        g, nodes = self.g, self.g.nodes[self.sn[:-1]]
+        if guess is not None and guess.stations.size == g.nodes.size:
+            r = guess.positions[self.sn[:-1]]
+            C = guess.rotations[self.sn[:-1]]
+            r_tip = guess.positions[-1]
+        else:  # the undeformed beam
+            r = nodes[:, None] * g.C0[:, 0]
+            C = np.broadcast_to(g.C0, (self.S, 3, 3))
+            r_tip = g.length * g.C0[:, 0]
+            if guess is not None:
+                r_tip = guess.positions[-1]
+        self.Rs[:] = r
+        self.Rs[0] = 0.0
+        self.Cs[:] = C
+        self.Cs[0] = g.C0
+        self.F[:] = F
+        # [H79] step 3 at every segment node: m_k = M + (r_tip - r_k) x F
+        self.Ms[:] = M + _cross(r_tip - self.Rs, F)
+
+    def copy_from(self, other: _Shooting) -> None:
+        self.Rs[:], self.Cs[:], self.Ms[:], self.F[:] = other.Rs, other.Cs, other.Ms, other.F
+
+    def newton(
+        self, mode: int, M_tip: Array, r_t: Array, C_t: Array, tol: float, max_iter: int
+    ) -> tuple[int, float, int]:
+        g, (A, b, c) = self.g, TABLEAU
+        return _k.newton(
+            g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, mode, self.Rs, self.Cs, self.Ms,
+            self.F, M_tip, r_t, C_t, g.cm, tol, max_iter, self.ys, self.yend, self.Yend,
+        )  # fmt: skip
+
+    def stiffness(self, mode: int) -> Array:
+        g, (A, b, c) = self.g, TABLEAU
+        K = np.empty((6, 6))
+        _k.stiffness(
+            g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, mode, self.Rs, self.Cs, self.Ms,
+            self.F, g.cm, self.ys, self.yend, self.Yend, K,
+        )  # fmt: skip
+        return K
+
+    def solution(
+        self, M_tip: Array, K: Array, iters: int, res: float, steps: int, where: str
+    ) -> FlexbeamSolution:
+        """Return the solution; raise if the stretch ``1 + N/EA`` is not positive."""
+        g, ys, F = self.g, self.ys, self.F.copy()
+        EA = np.interp(g.nodes, g.st, g.tab[:, 0])
+        stretch = 1.0 + (ys[:, (3, 6, 9)] @ F) / EA
+        if not np.min(stretch) > 0.0:
+            raise ConvergenceError(
+                f"flexbeam equilibrium converged in {iters} iterations at {where} (residual "
+                f"{res:.1e}) to a state with axial stretch 1 + N/EA = {np.min(stretch):.3g} "
+                "<= 0: compression beyond EA, no physical equilibrium"
+            )
+        tip = self.yend[-1]
+        return FlexbeamSolution(
+            tip_force=F,
+            tip_moment=M_tip,
+            tip_displacement=tip[0:3] - g.length * g.C0[:, 0],
+            tip_rotation=tip[3:12].reshape(3, 3) @ g.C0.T,
+            root_force=-F,
+            root_moment=-self.Ms[0],
+            stations=g.nodes,
+            positions=ys[:, 0:3],
+            rotations=ys[:, 3:12].reshape(-1, 3, 3),
+            internal_moments=ys[:, 12:15],
+            iterations=iters,
+            residual=res,
+            steps=steps,
+            stiffness=K,
+        )
+
+
+#: Continuation increments: first fraction, smallest fraction before giving up.
+_FIRST_INCREMENT, _MIN_INCREMENT = 0.25, 1.0 / 1024.0
 
 
 def _continuation(
-    attempt: Callable[[float, Any], tuple[int, float, int, Any]], state0: Any, budget: int
-) -> tuple[bool, int, float, float, Any]:
-    """Follow ``attempt(fraction, state)`` from 0 to 1 with adaptive increments.
+    attempt: Callable[[float, float], tuple[int, float, int]],
+    accept: Callable[[float], None],
+    budget: int,
+) -> tuple[bool, int, float, float]:
+    """Follow a path from fraction 0 to 1 with adaptive increments.
 
-    ``attempt`` runs one Newton solve at a load (or pose) fraction from a converged
-    state and returns ``(iterations, residual, status, state)``. Returns ``(ok,
-    iterations, residual, fraction reached, state)``.
+    ``attempt(done, target)`` runs one Newton solve at the fraction ``target`` from the
+    state accepted at ``done``; ``accept(target)`` keeps its result. Returns ``(ok,
+    iterations, residual, fraction reached)``.
     """
-    lam, dlam, state, total, res = 0.0, _FIRST_INCREMENT, state0, 0, np.inf
-    while lam < 1.0:
-        target = min(1.0, lam + dlam)
-        iters, res, status, new = attempt(target, state)
+    done, dlam, total, res = 0.0, _FIRST_INCREMENT, 0, np.inf
+    while done < 1.0:
+        target = min(1.0, done + dlam)
+        iters, res, status = attempt(done, target)
         total += iters
         if status == _k.CONVERGED:
-            lam, state = target, new
+            accept(target)
+            done = target
             if iters <= 4:
                 dlam *= 2.0
         else:
             dlam *= 0.5
             if dlam < _MIN_INCREMENT or total > budget:
-                return False, total, res, lam, state
-    return True, total, res, lam, state
+                return False, total, res, done
+    return True, total, res, done
+
+
+_NO_POSE = (np.zeros(3), np.eye(3))
 
 
 def solve_tip_loads(
@@ -372,7 +481,7 @@ def solve_tip_loads(
     tol: float = 1e-10,
     max_iter: int = 50,
 ) -> FlexbeamSolution:
-    r"""Return the flexbeam equilibrium under dead tip loads.
+    r"""Return the flexbeam equilibrium and its exact tip stiffness under dead tip loads.
 
     Parameters
     ----------
@@ -383,12 +492,13 @@ def solve_tip_loads(
     moment
         ``M``, moment of the blade on the tip about the tip, hub components [N m].
     guess
-        A previous solution to start from (warm start); its tip position transfers the
-        new loads to the root, [H79] step 3.
+        A previous solution to start from (warm start): its shape, with the new loads
+        transferred along it ([H79] step 3).
     steps
         Uniform integration steps along the flexbeam (table stations add nodes) [-].
     tol
-        Tolerance on the nondimensional residual ``|R|_inf l / min(EI, GJ)`` [-].
+        Tolerance on the largest nondimensional residual (moments times
+        ``l / min(EI, GJ)``, positions over ``l``, rotations in rad) [-].
     max_iter
         Newton iterations per solve [-]; if the direct solve fails, a load
         continuation from ``guess`` (or from zero) is tried with the same limit per
@@ -397,7 +507,7 @@ def solve_tip_loads(
     Returns
     -------
     FlexbeamSolution
-        The equilibrium, with the exact shooting sensitivity for :func:`tip_stiffness`.
+        The equilibrium, with its exact ``stiffness`` (:func:`tip_stiffness`).
 
     Raises
     ------
@@ -406,13 +516,15 @@ def solve_tip_loads(
 
     Notes
     -----
-    Shooting with the root moment as unknown ([H79] "Flexbeam Equilibrium Deflections";
-    the paper shoots on the tip deflections instead, :mod:`bearingless.flexbeam_paper`):
+    Shooting from the clamped root on the unknown root moment ([H79] "Flexbeam
+    Equilibrium Deflections"; the paper shoots on the tip deflections instead,
+    :mod:`bearingless.flexbeam_paper`),
 
     .. math:: R(M_R) = M_R - r_{tip}(F, M_R) \times F - M = 0,
 
-    solved by Newton with the exact Jacobian :math:`I + [F]_\times \partial r_{tip} /
-    \partial M_R` of the discrete integration.
+    in multiple-shooting form when tension makes it stiff (a segment per
+    :data:`KL_PER_SEGMENT` of :math:`l\sqrt{|F|/EI}`), solved by Newton with the exact
+    Jacobian of the discrete integration.
 
     Examples
     --------
@@ -425,66 +537,49 @@ def solve_tip_loads(
     g = _grid(props, steps)
     F = _vec3("force", force, "N")
     M = _vec3("moment", moment, "N m")
-    r_guess = guess.positions[-1] if guess is not None else g.length * g.C0[:, 0]
-    n = g.nodes.size
-    ys = np.empty((n, _k.N_STATE))
-    Y = np.empty((6, _k.N_STATE))
-    A, b, c = TABLEAU
-
-    def newton(F_: Array, M_: Array, MR_: Array) -> tuple[int, float, int]:
-        return _k.newton_loads(
-            g.nodes,
-            g.seg,
-            g.st,
-            g.tab,
-            A,
-            b,
-            c,
-            g.C0,
-            F_,
-            M_,
-            MR_,
-            g.compliance,
-            tol,
-            max_iter,
-            ys,
-            Y,
-        )
-
-    MR = M + np.cross(r_guess, F)  # [H79] step 3 with the guessed tip position
-    iters, res, status = newton(F, M, MR)
+    where = f"F = {_fmt(F)} N, M = {_fmt(M)} N m"
+    sh = _Shooting(g, _segment_nodes(g, float(np.linalg.norm(F))))
+    sh.start(F, M, guess)
+    iters, res, status = sh.newton(_k.LOADS, M, *_NO_POSE, tol, max_iter)
     if status != _k.CONVERGED:
-        logger.info(
-            "flexbeam: direct Newton failed at F = %s N, M = %s N m (residual %.1e); "
-            "trying load continuation",
-            _fmt(F),
-            _fmt(M),
-            res,
-        )
+        logger.info("flexbeam: Newton failed at %s (residual %.1e); continuing", where, res)
         F0 = guess.tip_force if guess is not None else np.zeros(3)
         M0 = guess.tip_moment if guess is not None else np.zeros(3)
-        r0 = r_guess
+        kept = _Shooting(g, sh.sn)
+        kept.start(F0, M0, guess)
+        kept_tip = [guess.positions[-1] if guess is not None else g.length * g.C0[:, 0]]
 
-        def attempt(lam: float, r_prev: Array) -> tuple[int, float, int, Array]:
-            F_ = F0 + lam * (F - F0)
-            M_ = M0 + lam * (M - M0)
-            MR_ = M_ + np.cross(r_prev, F_)
-            it, rs, stt = newton(F_, M_, MR_)
-            return it, rs, stt, ys[-1, 0:3].copy()
+        def attempt(done: float, lam: float) -> tuple[int, float, int]:
+            dF, dM = (lam - done) * (F - F0), (lam - done) * (M - M0)
+            sh.copy_from(kept)
+            sh.F += dF  # predictor: the load increment transferred along the last shape
+            sh.Ms += dM + _cross(kept_tip[0] - sh.Rs, dF)
+            return sh.newton(_k.LOADS, M0 + lam * (M - M0), *_NO_POSE, tol, max_iter)
 
-        ok, more, res, lam, _ = _continuation(attempt, r0, 20 * max_iter)
+        def accept(lam: float) -> None:
+            kept.copy_from(sh)
+            kept_tip[0] = sh.yend[-1, 0:3].copy()
+
+        ok, more, res, lam = _continuation(attempt, accept, 20 * max_iter)
         iters += more
         if not ok:
             raise ConvergenceError(
-                f"flexbeam equilibrium did not converge in {iters} iterations at "
-                f"F = {_fmt(F)} N, M = {_fmt(M)} N m (residual {res:.1e} > {tol:.1e}; "
-                f"max_iter = {max_iter} per Newton solve, load continuation reached "
-                f"{lam:.3g} of the load)"
+                f"flexbeam equilibrium did not converge in {iters} iterations at {where} "
+                f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, "
+                f"load continuation reached {lam:.3g} of the load)"
             )
-        MR = M + np.cross(ys[-1, 0:3], F)
-        _, res, status = newton(F, M, MR)
-    logger.debug("flexbeam: converged in %d iterations, residual %.1e", iters, res)
-    return _make_solution(g, F, MR, ys, Y, iters, res, steps)
+    K = sh.stiffness(_k.LOADS)
+    logger.debug("flexbeam: %s: %d iterations, residual %.1e", where, iters, res)
+    return sh.solution(M, K, iters, res, steps, where)
+
+
+@functools.lru_cache(maxsize=64)
+def _zero_load_stiffness(props: FlexbeamProperties, steps: int) -> Array:
+    """Return the tip stiffness of the unloaded flexbeam (the linear predictor)."""
+    K = solve_tip_loads(props, np.zeros(3), np.zeros(3), steps=steps).stiffness
+    assert K is not None
+    K.setflags(write=False)
+    return K
 
 
 def solve_tip_pose(
@@ -497,7 +592,7 @@ def solve_tip_pose(
     tol: float = 1e-10,
     max_iter: int = 50,
 ) -> FlexbeamSolution:
-    r"""Return the tip loads that hold the flexbeam tip at a given pose (displacement control).
+    r"""Return the tip loads that hold the flexbeam tip at a pose (displacement control).
 
     Parameters
     ----------
@@ -509,10 +604,9 @@ def solve_tip_pose(
         ``C``, elastic rotation of the tip, ``C_hub_tip C_hub_root^T`` (3, 3) [-].
     guess
         A previous solution at a neighbouring pose (warm start).
-    steps, max_iter
-        As :func:`solve_tip_loads`.
-    tol
-        Tolerance on ``max(|r_tip - r_target| / l, |phi_error|)`` [-].
+    steps, tol, max_iter
+        As :func:`solve_tip_loads`; the tip residual is ``|r_tip - r^*| / l`` and the
+        rotation error in rad.
 
     Returns
     -------
@@ -526,10 +620,9 @@ def solve_tip_pose(
 
     Notes
     -----
-    Newton on :math:`p = (F, M_R)` for the six residuals
-    :math:`((r_{tip} - r^*)/l,\ \log(C_{hub,tip} C^{*T}))`, whose Jacobian is the
-    exact shooting sensitivity (the paper's six tip deflections of [H79] Eq. (3), in
-    rotation-vector form).
+    Newton on :math:`(F, M_R)` (plus the interior shooting nodes) for the six residuals
+    :math:`((r_{tip} - r^*)/l,\ \log(C_{hub,tip} C^{*T}))`: the paper's six tip
+    deflections of [H79] Eq. (3), in rotation-vector form.
     """
     _check_guess(guess)
     g = _grid(props, steps)
@@ -537,89 +630,100 @@ def solve_tip_pose(
     C = np.asarray(rotation, dtype=float)
     if C.shape != (3, 3) or not np.allclose(C.T @ C, np.eye(3), atol=1e-9):
         raise ValueError(f"rotation = {rotation!r}: expected a (3, 3) rotation matrix")
-    r_target = g.length * g.C0[:, 0] + u
-    C_target = C @ g.C0
-    n = g.nodes.size
-    ys = np.empty((n, _k.N_STATE))
-    Y = np.empty((6, _k.N_STATE))
-    A, b, c = TABLEAU
-
-    def newton(r_t: Array, C_t: Array, p_: Array) -> tuple[int, float, int]:
-        return _k.newton_pose(
-            g.nodes, g.seg, g.st, g.tab, A, b, c, g.C0, r_t, C_t, p_, tol, max_iter, ys, Y
-        )
-
-    p: Array
+    where = f"tip pose u = {_fmt(u)} m, phi = {_fmt(_log(C))} rad"
+    tip0 = g.length * g.C0[:, 0]
     if guess is not None:
-        p = np.concatenate((guess.tip_force, guess.root_internal_moment))
+        F, M = guess.tip_force, guess.tip_moment
     else:
-        p = np.asarray(
-            np.linalg.solve(_zero_load_sensitivity(props, steps), np.r_[u, _log(C)]), float
-        )
-    p_start = p.copy()
-    iters, res, status = newton(r_target, C_target, p)
-    if status != _k.CONVERGED:
-        logger.info(
-            "flexbeam: direct Newton failed at u = %s m (residual %.1e); trying pose continuation",
-            _fmt(u),
-            res,
-        )
-        u0 = guess.tip_displacement if guess is not None else np.zeros(3)
-        C_el0 = guess.tip_rotation if guess is not None else np.eye(3)
-        dphi = _log(C @ C_el0.T)
+        F, M = _pose_predictor(props, steps, u, C)
+    sh = _Shooting(g, _segment_nodes(g, float(np.linalg.norm(F))))
+    sh.start(F, M, guess)
+    iters, res, status = sh.newton(_k.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
+    if status == _k.CONVERGED:
+        K = sh.stiffness(_k.POSE)
+        return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)
+    logger.info("flexbeam: Newton failed at %s (residual %.1e); restarting", where, res)
+    # fallbacks start from a dead-load equilibrium near the pose, whose shape is
+    # consistent: no inconsistent interior state can drive the stiff axial direction
+    # astray (the predictor reads geometric shortening as axial strain). If the pose
+    # Newton fails from there too: Newton on the tip loads, each iterate a dead-load
+    # equilibrium, with the exact flexibility.
+    if guess is None:  # start bent but unstretched: the axial force is found below
+        F = F - (F @ g.C0[:, 0]) * g.C0[:, 0]
+    try:
+        sol = solve_tip_loads(props, F, M, guess=guess, steps=steps, tol=tol, max_iter=max_iter)
+    except ConvergenceError as exc:
+        raise ConvergenceError(
+            f"flexbeam equilibrium did not converge in {iters} iterations at {where} "
+            f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter}); the dead-load "
+            f"fallback failed too: {exc}"
+        ) from exc
+    total = iters + sol.iterations
+    # second try: the pose Newton again, now from that equilibrium (a consistent shape)
+    sh.start(sol.tip_force, sol.tip_moment, sol)
+    more, res, status = sh.newton(_k.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
+    total += more
+    if status == _k.CONVERGED:
+        K = sh.stiffness(_k.POSE)
+        return sh.solution(sh.yend[-1, 12:15].copy(), K, total, res, steps, where)
 
-        def attempt(lam: float, p_prev: Array) -> tuple[int, float, int, Array]:
-            r_t = g.length * g.C0[:, 0] + u0 + lam * (u - u0)
-            C_t = rotation_from_vector(lam * dphi) @ C_el0 @ g.C0
-            p_ = p_prev.copy()
-            it, rs, stt = newton(r_t, C_t, p_)
-            return it, rs, stt, p_
+    def mismatch(s: FlexbeamSolution) -> tuple[Array, float]:
+        e = np.r_[u - s.tip_displacement, _log(C @ s.tip_rotation.T)]
+        return e, float(max(np.max(np.abs(e[0:3])) / g.length, np.max(np.abs(e[3:6]))))
 
-        ok, more, res, lam, p = _continuation(attempt, p_start, 20 * max_iter)
-        iters += more
-        if not ok:
-            raise ConvergenceError(
-                f"flexbeam equilibrium did not converge in {iters} iterations at tip pose "
-                f"u = {_fmt(u)} m, phi = {_fmt(_log(C))} rad (residual {res:.1e} > "
-                f"{tol:.1e}; max_iter = {max_iter} per Newton solve, pose continuation "
-                f"reached {lam:.3g} of the pose)"
-            )
-        _, res, status = newton(r_target, C_target, p)
-    return _make_solution(g, p[0:3].copy(), p[3:6].copy(), ys, Y, iters, res, steps)
-
-
-def _log(C: Array) -> Array:
-    return np.asarray(vector_from_rotation(C), dtype=float)
-
-
-@functools.lru_cache(maxsize=64)
-def _zero_load_sensitivity(props: FlexbeamProperties, steps: int) -> Array:
-    """Return ``d(u, phi)/d(F, M_R)`` of the unloaded flexbeam (the linear predictor)."""
-    sens = _shoot(_grid(props, steps), np.zeros(3), np.zeros(3))[2]
-    sens.setflags(write=False)
-    return sens
-
-
-def _shoot(g: _Grid, F: Array, MR: Array) -> tuple[Array, Array, Array]:
-    """Integrate once at ``(F, M_R)``; return the node states, ``Y`` and ``G`` (6, 6)."""
-    ys = np.empty((g.nodes.size, _k.N_STATE))
-    Y = np.empty((6, _k.N_STATE))
-    A, b, c = TABLEAU
-    _k.integrate(g.nodes, g.seg, g.st, g.tab, A, b, c, g.C0, F, MR, np.eye(6), ys, Y)
-    G = np.empty((6, 6))
-    _k.pose_jacobian(ys[-1], Y, G)
-    return ys, Y, G
+    e, res = mismatch(sol)
+    for _ in range(4 * max_iter):
+        if res <= tol:
+            break
+        d = tip_stiffness(sol) @ e  # Newton on the loads with the exact flexibility
+        for _ in range(11):  # backtrack a step that does not reduce the pose error
+            try:
+                trial = solve_tip_loads(
+                    props, sol.tip_force + d[0:3], sol.tip_moment + d[3:6], guess=sol,
+                    steps=steps, tol=tol, max_iter=max_iter,
+                )  # fmt: skip
+            except ConvergenceError:
+                d *= 0.5
+                continue
+            total += trial.iterations
+            e_new, res_new = mismatch(trial)
+            if res_new < res:
+                sol, e, res = trial, e_new, res_new
+                break
+            d *= 0.5
+        else:
+            break
+    if res <= tol:
+        return replace(sol, iterations=total, residual=res)
+    raise ConvergenceError(
+        f"flexbeam equilibrium did not converge in {total} iterations at {where} "
+        f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, "
+        "also iterating on the tip loads)"
+    )
 
 
-def _load_jacobian(r_tip: Array, F: Array, G: Array) -> Array:
-    r"""Return ``d(F, M)/d(F, M_R)`` (6, 6) with ``M = M_R - r_tip x F``.
+def _pose_predictor(
+    props: FlexbeamProperties, steps: int, u: Array, C: Array
+) -> tuple[Array, Array]:
+    r"""Return tip loads [N, N m] predicted for a pose by the unloaded stiffness.
 
-    :math:`dM = dM_R + [F]_\times dr_{tip} - [r_{tip}]_\times dF`, ``dr_tip = G[:3] dp``.
+    The linear stiffness would read the geometric shortening of a bent beam as an
+    axial compression (enormous for a nearly inextensible beam), so the shortening of
+    the cubic that matches the tip's transverse displacement and slope,
+    :math:`\tfrac12\int_0^l w'^2 ds`, is added back to the axial displacement first.
     """
-    D = np.eye(6)
-    D[3:, 0:3] = -skew(r_tip)
-    D[3:, :] += skew(F) @ G[0:3, :]
-    return D
+    C0, length = props.C_hub_root, float(props.length)
+    tangent = C @ C0[:, 0]
+    shortening = 0.0
+    for axis in (1, 2):  # the two bending planes of the root frame
+        w, slope = float(u @ C0[:, axis]), float(tangent @ C0[:, axis])
+        a = (3.0 * w - slope * length) / length**2
+        b = (slope * length - 2.0 * w) / length**3
+        shortening += 0.5 * (
+            4.0 * a * a * length**3 / 3.0 + 3.0 * a * b * length**4 + 1.8 * b * b * length**5
+        )
+    FM = _zero_load_stiffness(props, steps) @ np.r_[u + shortening * C0[:, 0], _log(C)]
+    return FM[0:3], FM[3:6]
 
 
 def tip_stiffness(solution: FlexbeamSolution) -> Array:
@@ -629,37 +733,39 @@ def tip_stiffness(solution: FlexbeamSolution) -> Array:
     ----------
     solution
         An equilibrium from :func:`solve_tip_loads`, :func:`solve_tip_pose` or
-        :func:`solve_pose_dependent` (it carries the shooting sensitivity).
+        :func:`solve_pose_dependent`.
 
     Returns
     -------
     ndarray, shape (6, 6)
         Blocks ``[[dF/du, dF/dphi], [dM/du, dM/dphi]]`` [N/m, N, N, N m]; ``phi`` is the
-        hub-frame rotation increment of the tip, ``M`` is about the moving tip point.
+        hub-frame rotation increment of the tip (``dC = [dphi]x C``), ``M`` is about the
+        moving tip point.
 
     Notes
     -----
-    Implicit function theorem on the shooting map ``G = d(u, phi)/d(F, M_R)``:
+    Computed with the solution, by the implicit function theorem on the discrete
+    shooting equations: with the tip pose prescribed, :math:`J\,dx = -\partial R /
+    \partial(u, \phi)`, where ``J`` is the exact Jacobian of the residuals with respect
+    to the unknowns ``x`` (``F``, ``M_R`` and the interior shooting nodes); for a single
+    segment this is
 
-    .. math:: K = \begin{bmatrix} I & 0 \\ -[r_{tip}]_\times & I \end{bmatrix} G^{-1}
+    .. math:: K = \begin{bmatrix} I & 0 \\ -[r_{tip}]_\times & I \end{bmatrix}
+              \left(\frac{\partial(u, \phi)}{\partial(F, M_R)}\right)^{-1}
               + \begin{bmatrix} 0 & 0 \\ [F]_\times & 0 \end{bmatrix}.
 
     It replaces [H79] Eq. (5) (see :func:`tip_stiffness_perturbation`). ``K`` is
-    symmetric at zero load and whenever the tip moment vanishes; with a dead moment
+    symmetric at zero load and whenever the tip moment vanishes; with a tip moment
     ``M`` its antisymmetric part is fixed by the load,
-    :math:`K_{\phi\phi} - K_{\phi\phi}^T = [M]_\times` (docs/theory.md).
+    :math:`K_{\phi\phi} - K_{\phi\phi}^T = -[M]_\times`, because the rotation increments
+    ``phi`` are not differentials of coordinates (docs/theory.md).
     """
-    if solution.sensitivity is None:
+    if solution.stiffness is None:
         raise ValueError(
-            "solution.sensitivity is None (a solution of the paper's scheme): use "
+            "solution.stiffness is None (a solution of the paper's scheme): use "
             "tip_stiffness_perturbation for it"
         )
-    r_tip = solution.positions[-1]
-    B = np.eye(6)
-    B[3:, 0:3] = -skew(r_tip)
-    K = B @ np.linalg.inv(solution.sensitivity)
-    K[3:, 0:3] += skew(solution.tip_force)
-    return np.asarray(K, dtype=float)
+    return np.array(solution.stiffness, dtype=float)
 
 
 class _TipLoadSolver(Protocol):
@@ -674,9 +780,9 @@ class _TipLoadSolver(Protocol):
 
 
 def perturbation_scales(props: FlexbeamProperties) -> tuple[float, float]:
-    """Return the load units ``(min(EI, GJ) / l^2 [N], min(EI, GJ) / l [N m])`` of ``epsilon``."""
+    """Return the units of ``epsilon``: ``min(EI, GJ) / l^2`` [N] and ``min(EI, GJ) / l`` [N m]."""
     g = _grid(props, 1)
-    return 1.0 / (g.compliance * g.length), 1.0 / g.compliance
+    return 1.0 / (g.cm * g.length), 1.0 / g.cm
 
 
 def tip_stiffness_perturbation(
@@ -710,12 +816,13 @@ def tip_stiffness_perturbation(
 
     Notes
     -----
-    [H79] Eqs. (4)-(5): column ``j`` of the flexibility is the change of the six tip
-    deflections ``(u, phi)`` (``phi = log(C_j C^T)``) under the ``j``-th perturbed load,
-    divided by the perturbation. Its error is ``O(epsilon)`` (truncation, geometric
-    nonlinearity) plus ``O(delta / epsilon)`` with ``delta`` the relative error of the
-    re-solved deflections, so the best ``epsilon`` is near ``sqrt(delta)``, as the paper
-    says.
+    [H79] Eqs. (4)-(5): column ``j`` of the flexibility ``[F]`` is the change of the six
+    tip deflections ``(u, phi)`` (``phi = log(C_j C^T)``) under the ``j``-th perturbed
+    load, divided by the perturbation. Its error is ``O(epsilon)`` (truncation,
+    geometric nonlinearity) plus ``O(delta / epsilon)`` with ``delta`` the relative
+    error of the re-solved deflections, so the best ``epsilon`` is near
+    ``sqrt(delta)``, as the paper says; a perturbation whose first residual is already
+    below the solver's tolerance is not resolved at all.
     """
     eps = float(epsilon)
     if not (np.isfinite(eps) and eps > 0.0):
@@ -766,13 +873,15 @@ def solve_pose_dependent(
     steps, max_iter
         As :func:`solve_tip_loads`.
     tol
-        Tolerance on ``max(|F - F(u, C)| l^2, |M - M(u, C)| l) / min(EI, GJ)`` [-].
+        Tolerance on the largest nondimensional residual; the tip rows are the load
+        mismatch, force times ``l^2 / min(EI, GJ)`` and moment times ``l / min(EI, GJ)``
+        [-].
 
     Returns
     -------
     FlexbeamSolution
-        The equilibrium; :func:`tip_stiffness` gives the flexbeam's own stiffness (the
-        stiffness of the loaded system is ``K - J``).
+        The equilibrium; ``stiffness`` is the flexbeam's own (the stiffness of the
+        loaded system is ``K - J``).
 
     Raises
     ------
@@ -781,64 +890,108 @@ def solve_pose_dependent(
 
     Notes
     -----
-    [H79] steps 1-7 with the loads evaluated at the deflected pose (step 2), solved by
-    Newton on ``p = (F, M_R)`` with the Jacobian ``d(F, M)/dp - J G``.
+    [H79] steps 1-7 with the loads evaluated at the deflected pose (step 2): the
+    shooting equations of :func:`solve_tip_pose` with the tip rows replaced by
+    :math:`(F - F(u, C),\ M - M(u, C))`, Newton with the Jacobian
+    :math:`\partial(F, M)/\partial x - J\,\partial(u, \phi)/\partial x`.
     """
     _check_guess(guess)
     g = _grid(props, steps)
-    r0 = g.length * g.C0[:, 0]
-    load_unit = np.r_[np.full(3, g.compliance * g.length), np.full(3, g.compliance)]
+    tip0 = g.length * g.C0[:, 0]
+    A, b, c = TABLEAU
 
-    def evaluate(p: Array, lam: float) -> tuple[Array, Array, Array, Array, Array]:
-        ys, Y, G = _shoot(g, p[0:3], p[3:6])
-        r_tip = ys[-1, 0:3]
-        Fe, Me, Je = loads(r_tip - r0, ys[-1, 3:12].reshape(3, 3) @ g.C0.T)
+    def applied(sh: _Shooting, lam: float) -> tuple[Array, Array, Array]:
+        tip = sh.yend[-1]
+        Fe, Me, Je = loads(tip[0:3] - tip0, tip[3:12].reshape(3, 3) @ g.C0.T)
         ext = lam * np.r_[_vec3("loads F", Fe, "N"), _vec3("loads M", Me, "N m")]
-        own = np.r_[p[0:3], p[3:6] - np.cross(r_tip, p[0:3])]
-        jac = _load_jacobian(r_tip, p[0:3], G) - lam * np.asarray(Je, float) @ G
-        return (own - ext) * load_unit, jac * load_unit[:, None], ys, Y, G
+        J = np.asarray(Je, dtype=float)
+        if J.shape != (6, 6) or not np.all(np.isfinite(J)):
+            raise ValueError(f"loads J = {Je!r}: expected a finite (6, 6) array")
+        return ext[0:3], ext[3:6], lam * J
 
-    def newton(p: Array, lam: float) -> tuple[int, float, int, Array]:
-        p = p.copy()
-        R, jac, *_ = evaluate(p, lam)
-        res = float(np.max(np.abs(R)))
+    def evaluate(sh: _Shooting, lam: float) -> tuple[Array, Array]:
+        _k.integrate_segments(
+            g.nodes, g.seg, g.st, g.tab, A, b, c, sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.F, True,
+            True, sh.ys, sh.yend, sh.Yend,
+        )  # fmt: skip
+        n = 9 * sh.S - 3
+        R, Jac = np.empty(n), np.empty((n, n))
+        tip = sh.yend[-1]
+        # the POSE system about the current tip pose: its tip rows are d(pose)/dx
+        _k.assemble(
+            sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.yend, sh.Yend, _k.POSE, tip[12:15], tip[0:3],
+            tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, Jac,
+        )  # fmt: skip
+        Fe, Me, Je = applied(sh, lam)
+        row = 9 * (sh.S - 1)
+        dpose = Jac[row : row + 6].copy()
+        dpose[0:3] *= g.length  # back to [m] and [rad] per scaled unknown
+        # d(F, m_end)/dx per scaled unknown: F is the last three unknowns, m_end from
+        # the last segment's moment, rotation and force sensitivities
+        dload = np.zeros((6, n))
+        dload[0:3, n - 3 :] = np.eye(3) / (g.cm * g.length)
+        k, Y = sh.S - 1, sh.Yend[-1]
+        cols_m = np.arange(3) if k == 0 else 3 + 9 * (k - 1) + 6 + np.arange(3)
+        dload[3:6, cols_m] = Y[3:6, 12:15].T / g.cm
+        if k > 0:
+            dload[3:6, 3 + 9 * (k - 1) + 3 + np.arange(3)] = Y[0:3, 12:15].T
+        dload[3:6, n - 3 :] = Y[6:9, 12:15].T / (g.cm * g.length)
+        unit = np.r_[np.full(3, g.cm * g.length), np.full(3, g.cm)]
+        R[row : row + 6] = unit * np.r_[sh.F - Fe, tip[12:15] - Me]
+        Jac[row : row + 6] = unit[:, None] * (dload - Je @ dpose)
+        return R, Jac
+
+    def newton(sh: _Shooting, lam: float) -> tuple[int, float, int]:
+        saved = _Shooting(g, sh.sn)
+        R, Jac = evaluate(sh, lam)
+        res, norm = float(np.max(np.abs(R))), float(R @ R)
         for it in range(max_iter + 1):
             if res <= tol:
-                return it, res, _k.CONVERGED, p
-            if it == max_iter or not np.isfinite(res):
-                break
-            step = np.linalg.solve(jac, -R)
+                return it, res, _k.CONVERGED
+            if it == max_iter or not np.isfinite(norm):
+                return it, res, _k.MAX_ITER
+            step: Array = np.asarray(np.linalg.solve(Jac, -R), dtype=float)
+            saved.copy_from(sh)
             for _ in range(11):  # backtrack a step that increases the residual
-                R_new, jac_new, *_ = evaluate(p + step, lam)
-                res_new = float(np.max(np.abs(R_new)))
-                if res_new < res:
+                _k.apply_step(step, sh.S, _k.POSE, sh.Rs, sh.Cs, sh.Ms, sh.F, g.length, g.cm)
+                R, Jac = evaluate(sh, lam)
+                if float(R @ R) < norm:
                     break
+                sh.copy_from(saved)
                 step *= 0.5
             else:
-                return it + 1, res, _k.DIVERGED, p
-            p, R, jac, res = p + step, R_new, jac_new, res_new
-        return max_iter, res, _k.MAX_ITER, p
+                return it + 1, res, _k.DIVERGED
+            res, norm = float(np.max(np.abs(R))), float(R @ R)
+        return max_iter, res, _k.MAX_ITER
 
     if guess is not None:
-        p0 = np.concatenate((guess.tip_force, guess.root_internal_moment))
+        F, M = guess.tip_force, guess.tip_moment
     else:
         Fe, Me, _ = loads(np.zeros(3), np.eye(3))
-        Fe = _vec3("loads F", Fe, "N")
-        p0 = np.r_[Fe, _vec3("loads M", Me, "N m") + np.cross(r0, Fe)]
-
-    def newton_scaled(lam: float, q: Array) -> tuple[int, float, int, Array]:
-        return newton(q, lam)
-
-    iters, res, status, p = newton(p0, 1.0)
+        F, M = _vec3("loads F", Fe, "N"), _vec3("loads M", Me, "N m")
+    sh = _Shooting(g, _segment_nodes(g, float(np.linalg.norm(F))))
+    sh.start(F, M, guess)
+    iters, res, status = newton(sh, 1.0)
     if status != _k.CONVERGED:
         # homotopy: scale the pose-dependent loads up from zero (the undeformed beam)
-        ok, more, res, lam, p = _continuation(newton_scaled, np.zeros(6), 20 * max_iter)
+        kept = _Shooting(g, sh.sn)
+        kept.start(np.zeros(3), np.zeros(3), None)
+
+        def attempt(done: float, lam: float) -> tuple[int, float, int]:
+            sh.copy_from(kept)
+            return newton(sh, lam)
+
+        def accept(lam: float) -> None:
+            kept.copy_from(sh)
+
+        ok, more, res, lam = _continuation(attempt, accept, 20 * max_iter)
         iters += more
         if not ok:
             raise ConvergenceError(
                 f"flexbeam equilibrium under pose-dependent loads did not converge in "
-                f"{iters} iterations at F = {_fmt(p[0:3])} N, M_R = {_fmt(p[3:6])} N m "
+                f"{iters} iterations at F = {_fmt(sh.F)} N, M_R = {_fmt(sh.Ms[0])} N m "
                 f"(residual {res:.1e} > {tol:.1e}; load continuation reached {lam:.3g})"
             )
-    ys, Y, _ = _shoot(g, p[0:3], p[3:6])
-    return _make_solution(g, p[0:3].copy(), p[3:6].copy(), ys, Y, iters, res, steps)
+    where = f"pose-dependent loads F = {_fmt(sh.F)} N, M_R = {_fmt(sh.Ms[0])} N m"
+    K = sh.stiffness(_k.POSE)
+    return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)

@@ -158,7 +158,7 @@ def solve_tip_loads_paper(
     -------
     FlexbeamSolution
         The equilibrium; ``iterations`` counts integrations along the beam,
-        ``sensitivity`` is None (the paper's stiffness is [H79] Eq. (5)) and ``steps``
+        ``stiffness`` is None (the paper's stiffness is [H79] Eq. (5)) and ``steps``
         is 0 (adaptive integration).
 
     Raises
@@ -236,5 +236,6 @@ def solve_tip_loads_paper(
         iterations=integrations[0],
         residual=res,
         steps=0,
-        sensitivity=None,
+        internal_moments=MR - np.cross(ys[:, 0:3], F),
+        stiffness=None,
     )
