@@ -1,0 +1,1071 @@
+r"""Parameter sweeps: continuation, failed points, mode tracking, parallel and distributed runs.
+
+Every figure of [H79] (Figs. 5-17) is a sweep: damping of a mode against the blade pitch
+:math:`\theta_{0.75}` or the rotor speed :math:`\bar\Omega`. :func:`sweep` runs
+:func:`bearingless.analysis.analyze` over the values of one or more configuration keys
+and returns a :class:`SweepResult`, an immutable table of every point: the parameter
+values, the modes (decay rate ``sigma`` [1/s], frequency ``omega`` [rad/s], damping
+ratio, frequency per rev, label, participation), the convergence of the equilibrium
+(Newton iterations, residual), the error of each point that failed, and the identity
+of each mode along the sweep (:class:`Track`, from :func:`bearingless.tracking.track`).
+
+How a sweep runs
+----------------
+* **Points.** A 1-D sweep takes one list of values per key, all of one length, moved
+  together point by point (``grid=False``); a grid (``grid=True``, the default) takes
+  the Cartesian product, row-major: the last key varies fastest, and a *row* is a run
+  of points along it. Linked keys (``link``) follow a varied key, or a function of the
+  varied values, at every point (``flexbeam.pitch`` following ``analysis.pitch``:
+  :math:`\theta_f = \theta_{0.75}`, [H79] Fig. 5).
+* **Chunks and continuation.** The points are split into contiguous chunks of
+  ``chunk_size`` points (a grid: of whole rows). Within a chunk each point starts its
+  Newton iteration from the equilibrium of its neighbour, the previous point of its
+  row, or for the first point of a row the first point of the previous row
+  (continuation); the first point of each chunk starts cold. The chunks depend on the
+  sweep and ``chunk_size`` only, never on how it is executed, so a serial run, a run
+  on ``jobs`` local processes and a run on a Dask cluster compute exactly the same
+  thing and their results are **bitwise equal**. A chunk is also the unit of
+  checkpointing and of ``resume``.
+* **Failed points.** A point whose configuration is invalid or whose solve fails
+  (any :class:`~bearingless.errors.BearinglessError`) is recorded with its message and
+  the sweep goes on; the next point of the chunk then starts cold. Only
+  :class:`~bearingless.errors.NotImplementedAnalysisError` (the analysis does not
+  exist for that configuration) stops the sweep, since no point could succeed.
+* **Tracking.** After the points, the modes of each row (a 1-D sweep is one row) are
+  tracked through the converged points by eigenvector correlation
+  (:func:`bearingless.tracking.track`); an ambiguous step, or one across which two
+  modes swap their frequency order, is refined by analysing intermediate parameter
+  values (cold starts, so again independent of the execution).
+
+Examples
+--------
+>>> from bearingless.config import load_config
+>>> result = sweep(load_config("nominal"), {"analysis.pitch": [0.0, 0.1, 0.2]})
+>>> result.shape, result.failures
+((3,), ())
+>>> lag = result.track(dof="zeta")
+>>> bool(lag.present.all())
+True
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import numbers
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._validate import check_keys
+from .analysis import StabilityResult, analyze
+from .config import SECTIONS, Config, config_to_dict, replace_key
+from .errors import BearinglessError, ConfigError, NotImplementedAnalysisError
+from .modes import Modes
+from .tracking import Tracking, track
+
+__all__ = [
+    "DEFAULT_CHUNK_SIZE",
+    "PointResult",
+    "SweepProgress",
+    "SweepResult",
+    "Track",
+    "assemble",
+    "describe_key",
+    "sweep",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+Link = str | Callable[[Mapping[str, Any]], Any]
+
+#: Points per chunk by default: the unit of parallel work, checkpointing and resume.
+#: A cold start costs about one Newton iteration more than a warm one, so 1 point in 25
+#: starting cold costs under 1 % of a hub-fixed sweep.
+DEFAULT_CHUNK_SIZE = 25
+#: Intermediate points analysed per refinement of an ambiguous tracking step.
+REFINE_POINTS = 3
+#: Deepest recursive refinement of one step (at most 3 + 9 + 27 extra analyses).
+REFINE_DEPTH = 3
+
+
+# --------------------------------------------------------------------------- keys
+
+
+def _field(key: str) -> Any:
+    """Return the dataclass field of ``SECTION.NAME``, or raise ConfigError."""
+    section, _, name = key.partition(".")
+    check_keys("", {section: None}, list(SECTIONS), what="section")
+    cls = SECTIONS[section]
+    by_name = {f.name: f for f in fields(cls)}
+    check_keys(section, {name: None}, list(by_name))
+    return by_name[name]
+
+
+def describe_key(key: str) -> tuple[str, str]:
+    """Return the symbol and the unit of a configuration key, as ``docs/config.md`` gives them.
+
+    Parameters
+    ----------
+    key
+        ``"SECTION.NAME"``, e.g. ``"analysis.pitch"``.
+
+    Returns
+    -------
+    tuple of str
+        ``(symbol, unit)``: the symbol before any comment (``"theta_0.75"``; the key
+        itself when it has none) and the unit (``"rad"``; ``""`` nondimensional).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key, with the closest name.
+
+    Examples
+    --------
+    >>> describe_key("analysis.pitch"), describe_key("rotor.speed_ratio")
+    (('theta_0.75', 'rad'), ('Omega-bar', ''))
+    """
+    f = _field(key)
+    symbol = str(f.metadata.get("symbol", "")).split(",")[0].split(" = ")[0].strip()
+    return symbol or key, str(f.metadata.get("unit", ""))
+
+
+def _axis(key: str, values: Any) -> tuple[int | float, ...]:
+    """Return the values of one varied key as a tuple of finite real numbers."""
+    if isinstance(values, str | bytes) or not isinstance(values, Iterable):
+        values = [values]
+    out: list[int | float] = []
+    for v in values:
+        if isinstance(v, np.generic):
+            v = v.item()
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+            raise ConfigError(f"vary {key}: {v!r} is not a finite number")
+        out.append(int(v) if isinstance(v, numbers.Integral) else float(v))
+    if not out:
+        raise ConfigError(f"vary {key}: no values")
+    return tuple(out)
+
+
+def _describe_link(link: Link) -> str:
+    if isinstance(link, str):
+        return link
+    return f"{getattr(link, '__module__', '?')}.{getattr(link, '__qualname__', repr(link))}()"
+
+
+# --------------------------------------------------------------------------- plan
+
+
+@dataclass(frozen=True, slots=True)
+class _Plan:
+    """The points of a sweep: values by index, chunks and continuation parents."""
+
+    cfg: Config
+    keys: tuple[str, ...]
+    axes: tuple[tuple[int | float, ...], ...]
+    grid: bool
+    shape: tuple[int, ...]
+    links: tuple[tuple[str, Link], ...]
+    chunk_size: int
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.shape)
+
+    @property
+    def row_length(self) -> int:
+        return self.shape[-1] if self.grid else self.size
+
+    def varied(self, index: int) -> dict[str, int | float]:
+        """Values of the varied keys at point ``index``."""
+        if self.grid:
+            where = np.unravel_index(index, self.shape)
+            return {k: a[int(i)] for k, a, i in zip(self.keys, self.axes, where, strict=True)}
+        return {k: a[index] for k, a in zip(self.keys, self.axes, strict=True)}
+
+    def settings(self, index: int) -> dict[str, Any]:
+        """Values of the varied and the linked keys at point ``index``."""
+        values: dict[str, Any] = dict(self.varied(index))
+        varied = dict(values)
+        for key, link in self.links:
+            values[key] = varied[link] if isinstance(link, str) else link(varied)
+        return values
+
+    def chunks(self) -> tuple[tuple[int, int], ...]:
+        n, row = self.size, self.row_length
+        step = max(1, self.chunk_size // row) * row if self.grid else self.chunk_size
+        return tuple((a, min(a + step, n)) for a in range(0, n, step))
+
+    def parent(self, index: int, chunk_start: int) -> int:
+        """Point whose equilibrium starts ``index`` (-1: a cold start)."""
+        row = self.row_length
+        if index % row:
+            parent = index - 1
+        elif self.grid:
+            parent = index - row
+        else:
+            parent = -1
+        return parent if parent >= chunk_start else -1
+
+    def configure(self, index: int) -> Config:
+        cfg = self.cfg
+        for key, value in self.settings(index).items():
+            cfg = replace_key(cfg, key, value)
+        return cfg
+
+    def rows(self) -> list[range]:
+        return _rows(self.shape, self.grid)
+
+
+def _make_plan(
+    cfg: Config,
+    vary: Mapping[str, Any],
+    link: Mapping[str, Link],
+    grid: bool,
+    chunk_size: int,
+) -> _Plan:
+    if not isinstance(cfg, Config):
+        raise ConfigError(f"cfg = {type(cfg).__name__}: must be a bearingless Config")
+    if not vary:
+        raise ConfigError("vary: give at least one key and its values")
+    keys = tuple(vary)
+    grid = grid and len(keys) > 1  # one key: a list either way
+    for key in (*keys, *link):
+        _field(key)
+    axes = tuple(_axis(k, vary[k]) for k in keys)
+    if grid:
+        shape = tuple(len(a) for a in axes)
+    else:
+        lengths = {len(a) for a in axes}
+        if len(lengths) != 1:
+            listed = ", ".join(f"{k} ({len(a)})" for k, a in zip(keys, axes, strict=True))
+            raise ConfigError(f"vary: keys moved together need equal numbers of values: {listed}")
+        shape = (len(axes[0]),)
+    for key, target in link.items():
+        if key in keys:
+            raise ConfigError(f"link {key}: the key is varied; a key is varied or linked")
+        if isinstance(target, str):
+            if target not in keys:
+                raise ConfigError(
+                    f"link {key}={target}: {target!r} is not a varied key "
+                    f"(varied: {', '.join(keys)})"
+                )
+        elif not callable(target):
+            raise ConfigError(
+                f"link {key}: {target!r} must be a varied key or a function of the values"
+            )
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+        raise ConfigError(f"chunk_size = {chunk_size!r}: must be an integer >= 1")
+    return _Plan(
+        cfg=cfg,
+        keys=keys,
+        axes=axes,
+        grid=grid,
+        shape=shape,
+        links=tuple(link.items()),
+        chunk_size=chunk_size,
+    )
+
+
+# --------------------------------------------------------------------------- points
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class PointResult:
+    """Outcome of one point of a sweep.
+
+    Attributes
+    ----------
+    index
+        Position in the sweep (row-major for a grid).
+    error
+        ``None`` when the point converged, else ``"ErrorClass: message"``.
+    iterations
+        Newton iterations of the equilibrium [-] (0 when failed).
+    residual
+        Final scaled residual of the equilibrium [-] (NaN when failed).
+    rotor_speed
+        ``Omega`` at the point [rad/s] (NaN when its configuration was invalid).
+    frame
+        ``"rotating"`` or ``"fixed"`` (``""`` when failed), as ``StabilityResult.frame``.
+    modes
+        The modes (``None`` when failed).
+    """
+
+    index: int
+    error: str | None
+    iterations: int
+    residual: float
+    rotor_speed: float
+    frame: str
+    modes: Modes | None
+
+    @property
+    def converged(self) -> bool:
+        """Whether the point converged (it has modes)."""
+        return self.error is None
+
+
+@dataclass(frozen=True, slots=True)
+class _Chunk:
+    plan: _Plan
+    start: int
+    stop: int
+
+
+def _run_chunk(chunk: _Chunk) -> list[PointResult]:
+    """Analyse the points of one chunk in order, each warm-started from its parent."""
+    plan = chunk.plan
+    solved: dict[int, StabilityResult] = {}
+    out: list[PointResult] = []
+    for k in range(chunk.start, chunk.stop):
+        speed = math.nan
+        try:
+            cfg = plan.configure(k)
+            speed = cfg.rotor_speed
+            res = analyze(cfg, guess=solved.get(plan.parent(k, chunk.start)))
+        except NotImplementedAnalysisError:
+            raise
+        except BearinglessError as error:
+            message = " ".join(f"{type(error).__name__}: {error}".split())
+            out.append(PointResult(k, message, 0, math.nan, speed, "", None))
+            continue
+        solved[k] = res
+        eq = res.equilibrium
+        out.append(
+            PointResult(
+                index=k,
+                error=None,
+                iterations=int(eq.iterations),
+                residual=float(eq.residual),
+                rotor_speed=res.rotor_speed,
+                frame=res.frame,
+                modes=res.modes,
+            )
+        )
+    return out
+
+
+# --------------------------------------------------------------------------- tracks
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Track:
+    """One mode followed along a row of a sweep.
+
+    Attributes
+    ----------
+    label
+        Label of the mode at the first point of the track.
+    line
+        Row of the sweep (0 for a 1-D sweep).
+    points
+        Global indices of the row's converged points, shape ``(n,)``.
+    eigenvalues
+        ``s = -sigma + i omega`` [1/s] at each of ``points``, NaN where absent.
+    labels
+        The mode's own label at each point (``""`` where absent).
+    participation
+        Shape ``(n, n_dof)``, NaN where absent.
+    dof_names
+        Names of the coordinates of ``participation``.
+    rotor_speed
+        ``Omega`` [rad/s] at each point.
+    mac
+        Shape ``(n - 1,)``: MAC across each step (the smallest through refined points).
+    parameters
+        Value of every varied and linked key at each point.
+    """
+
+    label: str
+    line: int
+    points: IntArray
+    eigenvalues: NDArray[np.complex128]
+    labels: tuple[str, ...]
+    participation: FloatArray
+    dof_names: tuple[str, ...]
+    rotor_speed: FloatArray
+    mac: FloatArray
+    parameters: Mapping[str, FloatArray]
+
+    @property
+    def present(self) -> NDArray[np.bool_]:
+        """Whether the track exists at each point."""
+        return np.asarray(np.isfinite(self.eigenvalues), dtype=np.bool_)
+
+    @property
+    def sigma(self) -> FloatArray:
+        """Decay rate ``-Re(s)`` [1/s]; positive is stable."""
+        return np.asarray(-self.eigenvalues.real, dtype=np.float64)
+
+    @property
+    def omega(self) -> FloatArray:
+        """Frequency ``Im(s)`` [rad/s]."""
+        return np.asarray(self.eigenvalues.imag, dtype=np.float64)
+
+    @property
+    def damping_ratio(self) -> FloatArray:
+        """``sigma / |s|`` [-]."""
+        mag = np.abs(self.eigenvalues)
+        return np.asarray(self.sigma / np.where(mag > 0.0, mag, np.nan), dtype=np.float64)
+
+    @property
+    def frequency_per_rev(self) -> FloatArray:
+        """``omega / Omega`` [-]."""
+        return np.asarray(self.omega / self.rotor_speed, dtype=np.float64)
+
+    def share(self, dof: str) -> FloatArray:
+        """Return the participation of a coordinate, or of a family of them, at each point.
+
+        Parameters
+        ----------
+        dof
+            A coordinate name (``"zeta"``), which also matches its multiblade
+            coordinates (``"zeta_0"``, ``"zeta_1c"``, ...).
+
+        Returns
+        -------
+        numpy.ndarray
+            Summed participation [-] at each point, NaN where absent.
+        """
+        cols = [i for i, n in enumerate(self.dof_names) if n == dof or n.startswith(f"{dof}_")]
+        if not cols:
+            raise BearinglessError(f"dof {dof!r}: not a coordinate ({', '.join(self.dof_names)})")
+        return np.asarray(self.participation[:, cols].sum(axis=1), dtype=np.float64)
+
+
+def _at(points: Sequence[PointResult | None], i: int) -> PointResult:
+    p = points[i]
+    if p is None:
+        raise BearinglessError(f"point {i}: not computed")
+    return p
+
+
+def _converged(points: Sequence[PointResult | None], indices: Iterable[int]) -> list[int]:
+    """Return the indices among ``indices`` of the points that converged."""
+    out = []
+    for i in indices:
+        p = points[i]
+        if p is not None and p.converged:
+            out.append(i)
+    return out
+
+
+def _modes_at(points: Sequence[PointResult | None], indices: Iterable[int]) -> list[Modes]:
+    out = []
+    for i in indices:
+        m = _at(points, i).modes
+        if m is None:
+            raise BearinglessError(f"point {i}: failed, it has no modes")
+        out.append(m)
+    return out
+
+
+def _tracks(
+    points: Sequence[PointResult | None],
+    parameters: Mapping[str, FloatArray],
+    tracking: Sequence[Tracking],
+    lines: Sequence[IntArray],
+) -> tuple[Track, ...]:
+    out: list[Track] = []
+    for line, (tr, idx) in enumerate(zip(tracking, lines, strict=True)):
+        modes = _modes_at(points, idx.tolist())
+        dofs = modes[0].dof_names if modes else ()
+        speeds = np.array([_at(points, i).rotor_speed for i in idx.tolist()], dtype=np.float64)
+        params = {k: _frozen(v[idx]) for k, v in parameters.items()}
+        for t, label in enumerate(tr.labels):
+            part = np.full((idx.size, len(dofs)), np.nan)
+            labels = []
+            for p, j in enumerate(tr.order[:, t].tolist()):
+                if j >= 0:
+                    part[p] = modes[p].participation[j]
+                labels.append(modes[p].labels[j] if j >= 0 else "")
+            out.append(
+                Track(
+                    label=label,
+                    line=line,
+                    points=_frozen(idx),
+                    eigenvalues=_frozen(tr.eigenvalues[:, t]),
+                    labels=tuple(labels),
+                    participation=_frozen(part),
+                    dof_names=dofs,
+                    rotor_speed=_frozen(speeds),
+                    mac=_frozen(tr.mac[:, t]),
+                    parameters=params,
+                )
+            )
+    return tuple(out)
+
+
+def _frozen(a: NDArray[Any]) -> NDArray[Any]:
+    out = np.array(a, copy=True)
+    out.setflags(write=False)
+    return out
+
+
+# --------------------------------------------------------------------------- result
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SweepResult:
+    """Immutable table of a sweep: parameters, modes, convergence, failures, tracks.
+
+    Attributes
+    ----------
+    config
+        The base configuration (resolved), before the varied and linked keys.
+    keys
+        The varied keys, in axis order.
+    axes
+        The values of each varied key (a grid: of each axis; a 1-D sweep: one per
+        point for each key).
+    grid
+        Whether the points are the Cartesian product of ``axes`` (row-major).
+    links
+        ``(key, what it follows)``: a varied key or the name of a function.
+    parameters
+        Value of every varied and linked key at each point, shape ``(n_points,)``.
+    chunk_size
+        Points per chunk (see the module notes).
+    points
+        :class:`PointResult` of each point; ``None`` where not computed yet (a partial
+        result, see ``complete``).
+    tracking
+        :class:`bearingless.tracking.Tracking` of each row (parameters: the global
+        point indices); empty for a partial result.
+    lines
+        Global indices of the converged points of each row, the points of ``tracking``.
+    tracks
+        :class:`Track` of every mode of every row.
+    """
+
+    config: Config
+    keys: tuple[str, ...]
+    axes: tuple[FloatArray, ...]
+    grid: bool
+    links: tuple[tuple[str, str], ...]
+    parameters: Mapping[str, FloatArray]
+    chunk_size: int
+    points: tuple[PointResult | None, ...]
+    tracking: tuple[Tracking, ...]
+    lines: tuple[IntArray, ...]
+    tracks: tuple[Track, ...]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of the sweep: ``(n,)`` or the grid's ``(n_1, ..., n_k)``."""
+        return tuple(a.size for a in self.axes) if self.grid else (self.axes[0].size,)
+
+    @property
+    def complete(self) -> bool:
+        """Whether every point has been computed (and the modes tracked)."""
+        return all(p is not None for p in self.points)
+
+    @property
+    def frame(self) -> str:
+        """``"rotating"`` or ``"fixed"``, of the first converged point (``""`` if none)."""
+        return next((p.frame for p in self.points if p is not None and p.converged), "")
+
+    @property
+    def status(self) -> tuple[str, ...]:
+        """``"ok"``, ``"failed"`` or ``"pending"`` at each point."""
+        return tuple(
+            "pending" if p is None else "ok" if p.converged else "failed" for p in self.points
+        )
+
+    @property
+    def converged(self) -> NDArray[np.bool_]:
+        """Whether each point converged."""
+        return np.array([p is not None and p.converged for p in self.points], dtype=np.bool_)
+
+    @property
+    def failures(self) -> tuple[tuple[int, dict[str, float], str], ...]:
+        """``(index, {key: value}, error message)`` of each failed point."""
+        return tuple(
+            (p.index, {k: float(v[p.index]) for k, v in self.parameters.items()}, p.error)
+            for p in self.points
+            if p is not None and p.error is not None
+        )
+
+    @property
+    def iterations(self) -> IntArray:
+        """Newton iterations of each point's equilibrium (-1 pending, 0 failed)."""
+        return np.array([-1 if p is None else p.iterations for p in self.points], dtype=np.intp)
+
+    @property
+    def residual(self) -> FloatArray:
+        """Final residual of each point's equilibrium [-] (NaN failed or pending)."""
+        return np.array([math.nan if p is None else p.residual for p in self.points])
+
+    @property
+    def rotor_speed(self) -> FloatArray:
+        """``Omega`` at each point [rad/s]."""
+        return np.array([math.nan if p is None else p.rotor_speed for p in self.points])
+
+    def track(self, label: str | None = None, *, dof: str | None = None, line: int = 0) -> Track:
+        """Return one tracked mode of a row, chosen by its label or its content.
+
+        Parameters
+        ----------
+        label
+            A mode label (``"flap"``, ``"regressing lag"``): the track carrying it at
+            the most points. A base name (``"torsion"``) also matches numbered labels
+            (``"torsion 2"``) when no track carries it exactly.
+        dof
+            A coordinate (``"zeta"``, matching ``zeta_1c`` ...): the track with the
+            largest mean participation of it. Exactly one of ``label``, ``dof``.
+        line
+            The row (0 for a 1-D sweep).
+
+        Returns
+        -------
+        Track
+            The selected track.
+
+        Raises
+        ------
+        BearinglessError
+            If no track matches, or the sweep has not been tracked.
+        """
+        if (label is None) == (dof is None):
+            raise BearinglessError("track: give exactly one of label and dof")
+        candidates = [t for t in self.tracks if t.line == line]
+        if not candidates:
+            raise BearinglessError(f"track: no tracked modes on line {line}")
+        if dof is not None:
+            shares = [float(np.nanmean(t.share(dof))) for t in candidates]
+            return candidates[int(np.argmax(shares))]
+        for exact in (True, False):
+            scores = [
+                sum(
+                    (x == label) if exact else (x == label or x.rsplit(" ", 1)[0] == label)
+                    for x in t.labels
+                )
+                for t in candidates
+            ]
+            if max(scores) > 0:
+                return candidates[int(np.argmax(scores))]
+        names = sorted({x for t in candidates for x in t.labels if x})
+        raise BearinglessError(f"track: no mode labelled {label!r} (labels: {', '.join(names)})")
+
+    def min_sigma(self, max_per_rev: float | None = None) -> FloatArray:
+        """Return the smallest decay rate over the modes at each point [1/s].
+
+        Parameters
+        ----------
+        max_per_rev
+            Consider only modes with ``omega / Omega`` at most this [-] (``None``: all).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(n_points,)``, NaN where the point failed or is pending; negative
+            where some mode is unstable.
+        """
+        out = np.full(len(self.points), np.nan)
+        for i, p in enumerate(self.points):
+            if p is None or p.modes is None:
+                continue
+            sigma = p.modes.sigma
+            if max_per_rev is not None:
+                sigma = sigma[p.modes.omega <= max_per_rev * p.rotor_speed]
+            if sigma.size:
+                out[i] = float(np.min(sigma))
+        return out
+
+    def write(self, path: Any) -> Any:
+        """Write the sweep to ``path`` atomically: CSV for ``.csv``, else JSON.
+
+        Parameters
+        ----------
+        path
+            Target file; its directory must exist.
+
+        Returns
+        -------
+        pathlib.Path
+            The path written.
+
+        Notes
+        -----
+        Both formats record the package version, the resolved base configuration and
+        the sweep (keys, values, links, chunks), and hold everything needed to read the
+        result back (:func:`bearingless.sweepio.read_sweep`) and to resume it. Formats:
+        ``docs/sweeps.md``.
+        """
+        from .sweepio import write_sweep
+
+        return write_sweep(path, self)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SweepProgress:
+    """State of a running sweep, passed to the ``progress`` callback after each chunk.
+
+    Attributes
+    ----------
+    done
+        Points computed so far (converged or failed), including resumed ones.
+    total
+        Points of the sweep.
+    failed
+        Points that failed so far.
+    elapsed
+        Wall time since the sweep started [s].
+    """
+
+    done: int
+    total: int
+    failed: int
+    elapsed: float
+    _plan: _Plan  #: the sweep's points and chunks (private)
+    _points: tuple[PointResult | None, ...]  #: the points so far, None pending (private)
+
+    def partial(self) -> SweepResult:
+        """Return the result so far: the chunks completed, the rest pending, untracked.
+
+        Returns
+        -------
+        SweepResult
+            ``complete`` is false unless every chunk is done; write it to resume later.
+        """
+        return _result(self._plan, self._points, tracking=())
+
+
+def _parameters(plan: _Plan) -> dict[str, FloatArray]:
+    names = [*plan.keys, *(k for k, _ in plan.links)]
+    table = np.empty((plan.size, len(names)))
+    for i in range(plan.size):
+        values = plan.settings(i)
+        table[i] = [float(values[k]) for k in names]
+    return {k: _frozen(table[:, j]) for j, k in enumerate(names)}
+
+
+def _result(
+    plan: _Plan, points: Sequence[PointResult | None], tracking: Sequence[Tracking]
+) -> SweepResult:
+    return assemble(
+        config=plan.cfg,
+        keys=plan.keys,
+        axes=plan.axes,
+        grid=plan.grid,
+        links=tuple((k, _describe_link(v)) for k, v in plan.links),
+        parameters=_parameters(plan),
+        chunk_size=plan.chunk_size,
+        points=points,
+        tracking=tracking,
+    )
+
+
+def _rows(shape: Sequence[int], grid: bool) -> list[range]:
+    n = math.prod(shape)
+    row = shape[-1] if grid else n
+    return [range(a, a + row) for a in range(0, n, row)]
+
+
+def assemble(
+    *,
+    config: Config,
+    keys: Sequence[str],
+    axes: Sequence[Sequence[float]],
+    grid: bool,
+    links: Sequence[tuple[str, str]],
+    parameters: Mapping[str, Any],
+    chunk_size: int,
+    points: Sequence[PointResult | None],
+    tracking: Sequence[Tracking],
+) -> SweepResult:
+    """Build a :class:`SweepResult` from its parts (used by :func:`sweep` and the readers).
+
+    Parameters
+    ----------
+    config, keys, axes, grid, links, parameters, chunk_size, points, tracking
+        As the attributes of :class:`SweepResult`; ``tracking`` holds one entry per
+        row for a tracked result, none for a partial one.
+
+    Returns
+    -------
+    SweepResult
+        With ``lines`` and ``tracks`` derived from ``points`` and ``tracking``.
+    """
+    params = {k: _frozen(np.asarray(v, dtype=np.float64)) for k, v in parameters.items()}
+    shape = tuple(len(a) for a in axes) if grid else (len(axes[0]),)
+    lines = tuple(
+        _frozen(np.array(_converged(points, r), dtype=np.intp)) for r in _rows(shape, grid)
+    )
+    if tracking and len(tracking) != len(lines):
+        raise BearinglessError(f"tracking: {len(tracking)} entries for {len(lines)} rows")
+    return SweepResult(
+        config=config,
+        keys=tuple(keys),
+        axes=tuple(_frozen(np.array(a, dtype=np.float64)) for a in axes),
+        grid=grid,
+        links=tuple((str(k), str(v)) for k, v in links),
+        parameters=params,
+        chunk_size=chunk_size,
+        points=tuple(points),
+        tracking=tuple(tracking),
+        lines=lines if tracking else (),
+        tracks=_tracks(points, params, tracking, lines) if tracking else (),
+    )
+
+
+# --------------------------------------------------------------------------- tracking
+
+
+def _refiner(plan: _Plan, row: range) -> Callable[[float, float], list[Modes]]:
+    """Return the ``refine`` hook of :func:`bearingless.tracking.track` for one row.
+
+    Parameters of the hook are (fractional) global point indices; the varied keys are
+    interpolated linearly along the row and the links applied to them. Each point starts
+    cold, so the refinement does not depend on the chunks or on where they ran.
+    """
+    at = np.arange(row.start, row.stop, dtype=np.float64)
+    values = {k: np.array([float(plan.varied(i)[k]) for i in row]) for k in plan.keys}
+
+    def refine(pa: float, pb: float) -> list[Modes]:
+        got: list[Modes] = []
+        for x in np.linspace(pa, pb, REFINE_POINTS + 2)[1:-1]:
+            varied = {k: float(np.interp(x, at, v)) for k, v in values.items()}
+            settings: dict[str, Any] = dict(varied)
+            for key, link in plan.links:
+                settings[key] = varied[link] if isinstance(link, str) else link(varied)
+            try:
+                cfg = plan.cfg
+                for key, value in settings.items():
+                    cfg = replace_key(cfg, key, value)
+                got.append(analyze(cfg).modes)
+            except BearinglessError:  # no refinement where an intermediate point fails
+                return []
+        return got
+
+    return refine
+
+
+_EMPTY_TRACKING = Tracking(
+    parameters=_frozen(np.zeros(0)),
+    order=_frozen(np.zeros((0, 0), np.intp)),
+    eigenvalues=_frozen(np.zeros((0, 0), np.complex128)),
+    labels=(),
+    mac=_frozen(np.zeros((0, 0))),
+    ambiguous=(),
+    swaps=(),
+    refined=(),
+)
+
+
+def _track_rows(plan: _Plan, points: Sequence[PointResult | None]) -> list[Tracking]:
+    """Track the modes of each row through its converged points."""
+    # an integer key (rotor.blades) has no intermediate values to refine with
+    integral = any(isinstance(v, int) for a in plan.axes for v in a)
+    out = []
+    for row in plan.rows():
+        idx = _converged(points, row)
+        modes = _modes_at(points, idx)
+        if not modes:
+            out.append(_EMPTY_TRACKING)
+            continue
+        refine = None if integral else _refiner(plan, row)
+        out.append(track(modes, np.array(idx, np.float64), refine=refine, max_depth=REFINE_DEPTH))
+    return out
+
+
+# --------------------------------------------------------------------------- execution
+
+
+def _execute(
+    plan: _Plan,
+    chunks: Sequence[tuple[int, int]],
+    jobs: int,
+    client: Any,
+    done: Callable[[list[PointResult]], None],
+) -> None:
+    """Run ``chunks``, calling ``done(records)`` in the main process as each finishes."""
+    tasks = [_Chunk(plan, a, b) for a, b in chunks]
+    if client is not None:
+        _execute_dask(tasks, client, done)
+    elif jobs > 1 and len(tasks) > 1:
+        _execute_local(tasks, jobs, done)
+    else:
+        for task in tasks:
+            done(_run_chunk(task))
+
+
+def _execute_local(
+    tasks: Sequence[_Chunk], jobs: int, done: Callable[[list[PointResult]], None]
+) -> None:
+    """``jobs - 1`` spawned worker processes take chunks from the front, this one from the back.
+
+    The calling process works too ("caller runs"): ``jobs`` cores are busy, and the
+    second or so that a spawned interpreter needs to import numpy, scipy and numba and
+    load the cached kernels overlaps with useful work here instead of being waited for.
+    'spawn' (not 'fork') because the caller may have threads (a Dask client, a GUI), and
+    because its behaviour is the same on every platform.
+    """
+    context = multiprocessing.get_context("spawn")
+    executor = ProcessPoolExecutor(max_workers=min(jobs - 1, len(tasks) - 1), mp_context=context)
+    try:
+        futures: list[Future[list[PointResult]]] = [executor.submit(_run_chunk, t) for t in tasks]
+        pending = list(range(len(tasks)))
+
+        def collect(block: bool) -> None:
+            for i in list(pending):
+                f = futures[i]
+                if f.cancelled():
+                    continue
+                if block or f.done():
+                    done(f.result())
+                    pending.remove(i)
+
+        for i in reversed(range(len(tasks))):
+            if futures[i].cancel():  # not started by a worker: run it here
+                pending.remove(i)
+                done(_run_chunk(tasks[i]))
+            collect(block=False)
+        collect(block=True)
+    finally:
+        executor.shutdown(wait=True, cancel_futures=True)
+
+
+def _execute_dask(tasks: Sequence[_Chunk], client: Any, done: Callable[[Any], None]) -> None:
+    """Submit every chunk to a ``distributed.Client`` and collect them as they finish."""
+    try:
+        import distributed
+    except ImportError as error:  # pragma: no cover - a client implies distributed
+        raise ConfigError(
+            "client: needs dask.distributed (pip install 'bearingless[dask]')"
+        ) from error
+    futures = [client.submit(_run_chunk, t, pure=False) for t in tasks]
+    as_completed: Callable[[list[Any]], Iterable[Any]] = distributed.as_completed
+    try:
+        for f in as_completed(futures):
+            done(f.result())
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+
+
+def sweep(
+    cfg: Config,
+    vary: Mapping[str, Any],
+    *,
+    link: Mapping[str, Link] | None = None,
+    grid: bool = True,
+    jobs: int = 1,
+    client: Any = None,
+    chunk_size: int | None = None,
+    progress: Callable[[SweepProgress], None] | None = None,
+    resume: SweepResult | None = None,
+) -> SweepResult:
+    """Run the analysis over the values of one or more configuration keys.
+
+    Parameters
+    ----------
+    cfg
+        The base configuration.
+    vary
+        ``{key: values}``: ``"SECTION.NAME"`` and its values (numbers, in the key's
+        unit). Several keys make a grid (``grid=True``) or move together.
+    link
+        ``{key: target}``: a key that follows a varied key (``{"flexbeam.pitch":
+        "analysis.pitch"}``) or a function of the varied values
+        (``lambda v: -v["flexbeam.pitch"]``; module-level, so that it pickles, when
+        ``jobs > 1`` or with a ``client``).
+    grid
+        With several varied keys: the Cartesian product (row-major, the last key
+        fastest) when true, else the lists moved together point by point (equal lengths).
+    jobs
+        Local processes, the calling one included (1: serial). Same result as serial.
+    client
+        A ``distributed.Client``: run the chunks on its cluster instead (``jobs`` is
+        then ignored). Same result as serial.
+    chunk_size
+        Points per chunk (a grid: rounded down to whole rows, at least one);
+        default :data:`DEFAULT_CHUNK_SIZE`, or that of ``resume``.
+    progress
+        Called in this process after each chunk with a :class:`SweepProgress`.
+    resume
+        A partial result of the same sweep (from :meth:`SweepProgress.partial` or a
+        file, :func:`bearingless.sweepio.read_sweep`): its completed chunks are kept.
+
+    Returns
+    -------
+    SweepResult
+        Every point, converged or failed, and the tracked modes of each row.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key, a value that is not a number, inconsistent lengths, a bad
+        link, or a ``resume`` of a different sweep.
+    NotImplementedAnalysisError
+        When the analysis does not exist for the configuration.
+
+    Notes
+    -----
+    Continuation, chunks, failed points and tracking: see the module notes. The result
+    does not depend on ``jobs`` or ``client``: the chunks (fixed by ``chunk_size``) each
+    start cold, wherever they run, and are bitwise equal.
+    """
+    if chunk_size is None:
+        chunk_size = resume.chunk_size if resume is not None else DEFAULT_CHUNK_SIZE
+    plan = _make_plan(cfg, vary, dict(link or {}), grid, chunk_size)
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ConfigError(f"jobs = {jobs!r}: must be an integer >= 1")
+    points: list[PointResult | None] = [None] * plan.size
+    chunks = plan.chunks()
+    if resume is not None:
+        _check_resume(plan, resume)
+        for a, b in chunks:
+            kept = resume.points[a:b]
+            if all(p is not None for p in kept):
+                points[a:b] = kept
+    todo = [(a, b) for a, b in chunks if any(p is None for p in points[a:b])]
+    started = time.perf_counter()
+
+    def done(records: list[PointResult]) -> None:
+        for r in records:
+            points[r.index] = r
+        if progress is not None:
+            finished = [p for p in points if p is not None]
+            progress(
+                SweepProgress(
+                    done=len(finished),
+                    total=plan.size,
+                    failed=sum(not p.converged for p in finished),
+                    elapsed=time.perf_counter() - started,
+                    _plan=plan,
+                    _points=tuple(points),
+                )
+            )
+
+    _execute(plan, todo, jobs, client, done)
+    return _result(plan, points, _track_rows(plan, points))
+
+
+def _check_resume(plan: _Plan, resume: SweepResult) -> None:
+    """Raise ConfigError unless ``resume`` is a partial run of the same sweep."""
+
+    def differ(what: str) -> ConfigError:
+        return ConfigError(f"resume: the partial sweep was run with a different {what}")
+
+    if config_to_dict(resume.config) != config_to_dict(plan.cfg):
+        raise differ("configuration")
+    if resume.keys != plan.keys or resume.grid != plan.grid:
+        raise differ("set of varied keys or grid layout")
+    if resume.chunk_size != plan.chunk_size:
+        raise differ(f"chunk size ({resume.chunk_size}, not {plan.chunk_size})")
+    if any(
+        a.size != len(b) or not np.array_equal(a, b)
+        for a, b in zip(resume.axes, plan.axes, strict=True)
+    ):
+        raise differ("list of values")
+    params = _parameters(plan)
+    if set(resume.parameters) != set(params) or any(
+        not np.array_equal(resume.parameters[k], v) for k, v in params.items()
+    ):
+        raise differ("set of linked keys or linked values")
