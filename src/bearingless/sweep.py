@@ -1065,7 +1065,8 @@ def _check_resume(plan: _Plan, resume: SweepResult) -> None:
     ):
         raise differ("list of values")
     params = _parameters(plan)
+    done = np.array([p is not None for p in resume.points], dtype=np.bool_)
     if set(resume.parameters) != set(params) or any(
-        not np.array_equal(resume.parameters[k], v) for k, v in params.items()
+        not np.array_equal(resume.parameters[k][done], v[done]) for k, v in params.items()
     ):
         raise differ("set of linked keys or linked values")

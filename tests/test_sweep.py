@@ -1,0 +1,452 @@
+"""Tests of bearingless.sweep and bearingless.sweepio: points, links, grids, continuation,
+failed points, tracking, resume, files, and serial == parallel == Dask.
+
+Most structural tests replace the analysis by a two-oscillator stand-in (``_Fake``) whose
+modes are known in closed form, so they test the sweep machinery, not the physics, in
+milliseconds; the rest run the real hub-fixed analysis on a few points.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import bearingless.sweep
+from bearingless.config import Config, load_config
+from bearingless.errors import ConfigError, ConvergenceError, NotImplementedAnalysisError
+from bearingless.modes import Modes, second_order_modes
+from bearingless.sweep import SweepProgress, SweepResult, describe_key, sweep
+from bearingless.sweepio import read_sweep
+
+
+@dataclass
+class _Equilibrium:
+    iterations: int
+    residual: float
+
+
+@dataclass
+class _Result:
+    equilibrium: _Equilibrium
+    rotor_speed: float
+    frame: str
+    modes: Modes
+    pitch: float
+
+
+class _Fake:
+    """Stand-in for ``analyze``: K = [[p^2, c], [c, 4]] with p = 1 + 10 theta_0.75.
+
+    Records each call's configuration and the pitch of its guess; raises
+    ConvergenceError where ``fail(cfg)`` is true.
+    """
+
+    def __init__(self, coupling: float = 0.0, fail: Any = None) -> None:
+        self.coupling = coupling
+        self.fail = fail
+        self.calls: list[tuple[Config, float | None]] = []
+
+    def __call__(self, cfg: Config, *, guess: Any = None) -> _Result:
+        self.calls.append((cfg, None if guess is None else guess.pitch))
+        if self.fail is not None and self.fail(cfg):
+            raise ConvergenceError(f"fake solve diverged at theta = {cfg.analysis.pitch}")
+        p = 1.0 + 10.0 * cfg.analysis.pitch
+        K = np.array([[p * p, self.coupling], [self.coupling, 4.0]])
+        modes = second_order_modes(
+            np.eye(2), 0.01 * np.eye(2), K, ["a", "b"], rotor_speed=cfg.rotor_speed
+        )
+        iterations = 3 if guess is not None else 7
+        return _Result(_Equilibrium(iterations, 1e-12), cfg.rotor_speed, "rotating", modes, p)
+
+
+@pytest.fixture
+def fake(monkeypatch: pytest.MonkeyPatch) -> Iterator[_Fake]:
+    f = _Fake()
+    monkeypatch.setattr(bearingless.sweep, "analyze", f)
+    yield f
+
+
+def _assert_same(a: SweepResult, b: SweepResult) -> None:
+    """Bitwise equality of two sweeps: points, modes, convergence and tracking."""
+    assert a.status == b.status
+    assert a.keys == b.keys and a.shape == b.shape and a.links == b.links
+    for k in a.parameters:
+        assert np.array_equal(a.parameters[k], b.parameters[k]), k
+    for p, q in zip(a.points, b.points, strict=True):
+        assert p is not None and q is not None
+        assert (p.error, p.iterations, p.frame) == (q.error, q.iterations, q.frame)
+        assert np.array_equal(p.residual, q.residual, equal_nan=True)
+        if p.modes is None or q.modes is None:
+            assert p.modes is None and q.modes is None
+            continue
+        assert p.modes.labels == q.modes.labels
+        for name in ("eigenvalues", "vectors", "participation", "weights"):
+            assert np.array_equal(getattr(p.modes, name), getattr(q.modes, name)), name
+    assert len(a.tracking) == len(b.tracking)
+    for s, t in zip(a.tracking, b.tracking, strict=True):
+        assert s.labels == t.labels
+        assert np.array_equal(s.order, t.order)
+        assert np.array_equal(s.mac, t.mac, equal_nan=True)
+        assert (s.ambiguous, s.swaps, s.refined) == (t.ambiguous, t.swaps, t.refined)
+
+
+# --------------------------------------------------------------------------- points
+
+
+def test_list_sweep_parameters_modes_and_convergence(fake: _Fake) -> None:
+    values = [0.0, 0.05, 0.1, 0.15]
+    result = sweep(load_config("nominal"), {"analysis.pitch": values})
+    assert result.shape == (4,) and result.complete and not result.grid
+    assert np.array_equal(result.parameters["analysis.pitch"], values)
+    assert result.status == ("ok",) * 4 and result.failures == ()
+    assert np.array_equal(result.iterations, [7, 3, 3, 3])  # one cold start, then warm
+    assert_allclose(result.residual, 1e-12)
+    # the stand-in's configurations carry the swept value
+    assert [cfg.analysis.pitch for cfg, _ in fake.calls] == values
+
+
+def test_continuation_from_the_previous_point_and_chunks_start_cold(fake: _Fake) -> None:
+    values = np.linspace(0.0, 0.3, 7)
+    sweep(load_config("nominal"), {"analysis.pitch": values}, chunk_size=3)
+    guesses = [g for _, g in fake.calls]
+    p = 1.0 + 10.0 * values
+    # chunks [0, 3), [3, 6), [6, 7): each starts cold, then follows its predecessor
+    assert guesses == [None, p[0], p[1], None, p[3], p[4], None]
+
+
+def test_linked_key_follows_the_varied_key(fake: _Fake) -> None:
+    values = [0.0, 0.1, 0.2]
+    result = sweep(
+        load_config("case-I"),
+        {"analysis.pitch": values},
+        link={"flexbeam.pitch": "analysis.pitch", "blade.pitch": _minus_flexbeam_pitch},
+    )
+    assert [cfg.flexbeam.pitch for cfg, _ in fake.calls] == values
+    assert [cfg.blade.pitch for cfg, _ in fake.calls] == [-0.0, -0.1, -0.2]
+    assert np.array_equal(result.parameters["flexbeam.pitch"], values)
+    assert dict(result.links)["flexbeam.pitch"] == "analysis.pitch"
+    assert dict(result.links)["blade.pitch"].endswith("_minus_flexbeam_pitch()")
+
+
+def _minus_flexbeam_pitch(values: dict[str, float]) -> float:
+    return -values["analysis.pitch"]
+
+
+def test_grid_is_row_major_and_rows_continue_from_the_previous_row(fake: _Fake) -> None:
+    result = sweep(
+        load_config("nominal"),
+        {"blade.precone": [0.0, 0.025, 0.05], "analysis.pitch": [0.0, 0.1, 0.2, 0.3]},
+    )
+    assert result.grid and result.shape == (3, 4)
+    assert np.array_equal(result.parameters["blade.precone"], np.repeat([0.0, 0.025, 0.05], 4))
+    assert np.array_equal(result.parameters["analysis.pitch"], np.tile([0.0, 0.1, 0.2, 0.3], 3))
+    guesses = [g for _, g in fake.calls]
+    # along each row from the previous point; a row's first point from the previous row's
+    assert guesses == [None, 1.0, 2.0, 3.0] + [1.0, 1.0, 2.0, 3.0] * 2
+    assert len(result.tracking) == 3 and {t.line for t in result.tracks} == {0, 1, 2}
+    assert result.track("a", line=2).points.tolist() == [8, 9, 10, 11]
+    assert result.min_sigma().shape == (12,)
+
+
+def test_grid_chunks_are_whole_rows(fake: _Fake) -> None:
+    sweep(
+        load_config("nominal"),
+        {"blade.precone": [0.0, 0.025, 0.05], "analysis.pitch": [0.0, 0.1, 0.2, 0.3]},
+        chunk_size=5,  # rounded down to one row
+    )
+    assert [g for _, g in fake.calls] == [None, 1.0, 2.0, 3.0] * 3
+
+
+def test_keys_moved_together(fake: _Fake) -> None:
+    result = sweep(
+        load_config("nominal"),
+        {"analysis.pitch": [0.0, 0.1], "blade.precone": [0.01, 0.02]},
+        grid=False,
+    )
+    assert result.shape == (2,) and not result.grid
+    assert [(c.analysis.pitch, c.blade.precone) for c, _ in fake.calls] == [
+        (0.0, 0.01),
+        (0.1, 0.02),
+    ]
+
+
+@pytest.mark.parametrize(
+    ("vary", "link", "grid", "message"),
+    [
+        ({"analysis.pich": [0.1]}, {}, True, r"unknown key 'analysis\.pich'; did you mean 'pitch'"),
+        ({"rotr.speed_ratio": [1.0]}, {}, True, r"unknown section 'rotr'"),
+        ({"analysis.pitch": ["high"]}, {}, True, r"vary analysis\.pitch: 'high' is not a finite"),
+        ({"analysis.pitch": [math.nan]}, {}, True, r"not a finite number"),
+        ({"analysis.pitch": []}, {}, True, r"vary analysis\.pitch: no values"),
+        ({}, {}, True, r"vary: give at least one key"),
+        (
+            {"analysis.pitch": [0.1, 0.2], "blade.precone": [0.0]},
+            {},
+            False,
+            r"equal numbers of values: analysis\.pitch \(2\), blade\.precone \(1\)",
+        ),
+        (
+            {"analysis.pitch": [0.1]},
+            {"flexbeam.pitch": "blade.pitch"},
+            True,
+            r"link flexbeam\.pitch=blade\.pitch: 'blade\.pitch' is not a varied key",
+        ),
+        (
+            {"analysis.pitch": [0.1]},
+            {"analysis.pitch": "analysis.pitch"},
+            True,
+            r"link analysis\.pitch: the key is varied",
+        ),
+        ({"analysis.pitch": [0.1]}, {"flexbeam.pich": "analysis.pitch"}, True, r"flexbeam\.pich"),
+    ],
+    ids=[
+        "unknown-key",
+        "unknown-section",
+        "not-a-number",
+        "nan",
+        "no-values",
+        "no-keys",
+        "unequal-lengths",
+        "link-to-unvaried",
+        "link-varied-key",
+        "link-unknown-key",
+    ],
+)
+def test_bad_sweeps_are_rejected_by_message(
+    fake: _Fake, vary: dict[str, Any], link: dict[str, Any], grid: bool, message: str
+) -> None:
+    with pytest.raises(ConfigError, match=message):
+        sweep(load_config("nominal"), vary, link=link, grid=grid)
+    assert fake.calls == []
+
+
+@pytest.mark.parametrize("jobs", [0, -1, 1.5, True])
+def test_bad_jobs(fake: _Fake, jobs: Any) -> None:
+    with pytest.raises(ConfigError, match=r"jobs = .*: must be an integer >= 1"):
+        sweep(load_config("nominal"), {"analysis.pitch": [0.1]}, jobs=jobs)
+
+
+def test_describe_key() -> None:
+    assert describe_key("flexbeam.precone") == ("beta_f", "rad")
+    assert describe_key("control.torque_tube_stiffness") == ("K_theta", "N m/rad")
+    with pytest.raises(ConfigError, match=r"did you mean 'precone'"):
+        describe_key("blade.precon")
+
+
+# --------------------------------------------------------------------------- failures
+
+
+def test_failed_point_is_recorded_and_the_sweep_goes_on(monkeypatch: pytest.MonkeyPatch) -> None:
+    fake = _Fake(fail=lambda cfg: cfg.analysis.pitch == 0.2)
+    monkeypatch.setattr(bearingless.sweep, "analyze", fake)
+    values = [0.0, 0.1, 0.2, 0.3, 0.4]
+    result = sweep(load_config("nominal"), {"analysis.pitch": values})
+    assert result.status == ("ok", "ok", "failed", "ok", "ok")
+    ((index, params, message),) = result.failures
+    assert (index, params) == (2, {"analysis.pitch": 0.2})
+    assert message == "ConvergenceError: fake solve diverged at theta = 0.2"
+    assert result.points[2] is not None and result.points[2].modes is None
+    assert math.isnan(result.residual[2]) and result.iterations[2] == 0
+    # the point after a failure starts cold; the tracks skip the failed point
+    assert [g for _, g in fake.calls][3] is None
+    assert result.lines[0].tolist() == [0, 1, 3, 4]
+    assert result.track("a").points.tolist() == [0, 1, 3, 4]
+
+
+def test_not_implemented_analysis_stops_the_sweep(monkeypatch: pytest.MonkeyPatch) -> None:
+    def analyze(cfg: Config, *, guess: Any = None) -> Any:
+        raise NotImplementedAnalysisError("analysis.case = 'air_resonance': not yet")
+
+    monkeypatch.setattr(bearingless.sweep, "analyze", analyze)
+    with pytest.raises(NotImplementedAnalysisError, match="air_resonance"):
+        sweep(load_config("nominal"), {"analysis.pitch": [0.1, 0.2]})
+
+
+def test_real_failures_invalid_value_and_no_convergence() -> None:
+    # a negative flexbeam length is rejected by the configuration (ConfigError); a
+    # residual of 1e-300 is below round-off, so Newton never reaches it (ConvergenceError)
+    cfg = load_config("nominal")
+    result = sweep(cfg, {"flexbeam.length": [0.5, -0.5, 0.5]})
+    assert result.status == ("ok", "failed", "ok")
+    assert result.failures[0][2].startswith("ConfigError: flexbeam.length = -0.5 m: must be > 0")
+    result = sweep(cfg, {"solver.tolerance": [1e-10, 1e-300, 1e-10]})
+    assert result.status == ("ok", "failed", "ok")
+    assert result.failures[0][2].startswith("ConvergenceError: blade equilibrium did not converge")
+    assert result.points[0] is not None and result.points[2] is not None
+    # the point after the failure started cold, exactly like the first point
+    assert result.points[2].iterations == result.points[0].iterations
+
+
+# --------------------------------------------------------------------------- tracking
+
+
+def test_tracks_follow_a_crossing_and_refine_with_interpolated_values(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # uncoupled: omega_a = p crosses omega_b = 2 at theta_0.75 = 0.1 (between two points);
+    # refinement of the swapping step analyses intermediate pitches (cold starts)
+    fake = _Fake(coupling=0.0)
+    monkeypatch.setattr(bearingless.sweep, "analyze", fake)
+    values = np.linspace(0.01, 0.21, 5)
+    result = sweep(load_config("nominal"), {"analysis.pitch": values})
+    a = result.track("a")
+    assert_allclose(a.omega, np.sqrt((1 + 10 * values) ** 2 - 0.005**2), rtol=1e-12)
+    assert a.present.all() and np.nanmin(a.mac) > 0.999
+    refined = [cfg.analysis.pitch for cfg, guess in fake.calls[5:]]
+    assert refined and all(guess is None for _, guess in fake.calls[5:])
+    assert all(0.06 < x < 0.11 for x in refined)
+    assert result.tracking[0].refined
+
+
+def test_real_lag_track_is_the_same_mode_at_any_step() -> None:
+    # the lag mode of the nominal blade gains torsion quickly near theta_0.75 = 0.03 (MAC
+    # 0.70 across a 0.025 rad step): the track must be the same branch as that of a sweep
+    # four times finer, at the shared points (equilibria from different starts: 1e-8)
+    cfg = load_config("nominal")
+    coarse = sweep(cfg, {"analysis.pitch": np.linspace(0.0, 0.3, 7)})
+    fine = sweep(cfg, {"analysis.pitch": np.linspace(0.0, 0.3, 25)})
+    lag, lag_fine = coarse.track(dof="zeta"), fine.track(dof="zeta")
+    assert lag.present.all() and lag_fine.present.all()
+    assert_allclose(lag.eigenvalues, lag_fine.eigenvalues[::4], rtol=1e-8)
+    assert np.min(lag_fine.mac) > np.min(lag.mac)  # shapes converge as the step shrinks
+    assert_allclose(lag.frequency_per_rev, lag.omega / cfg.rotor_speed, rtol=1e-15)
+    with pytest.raises(bearingless.errors.BearinglessError, match="no mode labelled 'lead'"):
+        coarse.track("lead")
+
+
+# --------------------------------------------------------------------------- files, resume
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".json"])
+def test_files_read_back_exactly(tmp_path: Path, suffix: str) -> None:
+    cfg = load_config("nominal")
+    result = sweep(
+        cfg,
+        {"analysis.pitch": [0.0, 0.1, 0.2], "solver.tolerance": [1e-10, 1e-300, 1e-10]},
+        grid=False,
+        link={"flexbeam.pitch": "analysis.pitch"},
+    )
+    assert result.status == ("ok", "failed", "ok")
+    path = result.write(tmp_path / f"sweep{suffix}")
+    again = read_sweep(path)
+    _assert_same(result, again)
+    assert again.config == cfg and again.complete and again.chunk_size == result.chunk_size
+    text = path.read_text()
+    assert "bearingless" in text and '"hub_fixed"' in text  # version and configuration
+
+
+def _interrupted(cfg: Config, vary: dict[str, Any], after: int) -> SweepResult:
+    """Run a sweep and stop it after ``after`` chunks, returning the partial result."""
+    kept: list[SweepResult] = []
+
+    def progress(event: SweepProgress) -> None:
+        kept.append(event.partial())
+        if len(kept) == after:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sweep(cfg, vary, chunk_size=2, progress=progress)
+    return kept[-1]
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".json"])
+def test_resume_from_a_partial_file_equals_the_uninterrupted_run(
+    tmp_path: Path, suffix: str
+) -> None:
+    cfg = load_config("nominal")
+    vary = {"analysis.pitch": [0.0, 0.05, 0.1, 0.15, 0.2]}
+    partial = _interrupted(cfg, vary, after=2)
+    assert partial.status == ("ok",) * 4 + ("pending",) and not partial.complete
+    path = partial.write(tmp_path / f"partial{suffix}")
+    seen: list[int] = []
+    resumed = sweep(cfg, vary, resume=read_sweep(path), progress=lambda e: seen.append(e.done))
+    assert seen == [5]  # only the last chunk ran
+    _assert_same(resumed, sweep(cfg, vary, chunk_size=2))
+
+
+def test_resume_of_a_different_sweep_is_rejected() -> None:
+    cfg = load_config("nominal")
+    partial = _interrupted(cfg, {"analysis.pitch": [0.0, 0.1, 0.2]}, after=1)
+    with pytest.raises(ConfigError, match="different list of values"):
+        sweep(cfg, {"analysis.pitch": [0.0, 0.1, 0.3]}, resume=partial)
+    with pytest.raises(ConfigError, match="different configuration"):
+        sweep(load_config("case-II"), {"analysis.pitch": [0.0, 0.1, 0.2]}, resume=partial)
+    with pytest.raises(ConfigError, match="different chunk size"):
+        sweep(cfg, {"analysis.pitch": [0.0, 0.1, 0.2]}, resume=partial, chunk_size=3)
+    with pytest.raises(ConfigError, match="linked"):
+        sweep(
+            cfg,
+            {"analysis.pitch": [0.0, 0.1, 0.2]},
+            resume=partial,
+            link={"flexbeam.pitch": "analysis.pitch"},
+        )
+
+
+def test_not_a_sweep_file(tmp_path: Path) -> None:
+    path = tmp_path / "x.json"
+    path.write_text('{"case": "hub_fixed"}')
+    with pytest.raises(ConfigError, match=r"x\.json: not a readable sweep file"):
+        read_sweep(path)
+    with pytest.raises(ConfigError, match="cannot read"):
+        read_sweep(tmp_path / "missing.csv")
+
+
+# --------------------------------------------------------------------------- parallel
+
+
+_VALUES = {"analysis.pitch": list(np.linspace(0.0, 0.3, 7))}
+
+
+def test_local_processes_equal_the_serial_run_bitwise() -> None:
+    cfg = load_config("nominal")
+    serial = sweep(cfg, _VALUES, chunk_size=2)
+    seen: list[int] = []
+    parallel = sweep(cfg, _VALUES, chunk_size=2, jobs=2, progress=lambda e: seen.append(e.done))
+    _assert_same(serial, parallel)
+    assert sorted(seen) == seen and seen[-1] == 7 and len(seen) == 4  # one call per chunk
+
+
+@pytest.mark.parametrize("processes", [False, True], ids=["threads", "processes"])
+def test_dask_local_cluster_equals_the_serial_run_bitwise(processes: bool) -> None:
+    distributed = pytest.importorskip("distributed", reason="the 'dask' extra is not installed")
+    cfg = load_config("nominal")
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=processes,
+            protocol="tcp",  # over the loopback interface, in both modes
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        result = sweep(cfg, _VALUES, chunk_size=2, client=client)
+    _assert_same(sweep(cfg, _VALUES, chunk_size=2), result)
+
+
+# --------------------------------------------------------------------------- imports
+
+
+@pytest.mark.parametrize("module", ["bearingless.sweep", "bearingless.sweepio"])
+def test_import_does_not_load_matplotlib(module: str) -> None:
+    code = f"import sys, {module}; print('matplotlib' in sys.modules)"
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True
+    )
+    assert proc.stdout.strip() == "False"
+
+
+def test_doctests() -> None:
+    import doctest
+
+    assert doctest.testmod(bearingless.sweep).failed == 0
