@@ -17,7 +17,7 @@ from numpy.testing import assert_allclose
 
 import oracles
 from bearingless import _flexbeam_kernel as kern
-from bearingless import flexbeam
+from bearingless import _flexbeam_model, flexbeam
 from bearingless.errors import ConfigError, ConvergenceError
 from bearingless.flexbeam import (
     FlexbeamProperties,
@@ -462,7 +462,7 @@ def test_integrator_order_of_each_tableau(name: str, order: int) -> None:
     P[:, 6:9] = np.eye(3)  # sensitivities to the three moment and three force components
 
     def tip(n: int) -> np.ndarray:
-        g = flexbeam._grid(props, n)
+        g = _flexbeam_model.grid(props, n)
         y, Y, ys = y0.copy(), np.zeros((9, 15)), np.empty((n + 1, 15))
         Y[3:6, 12:15] = np.eye(3)
         kern.integrate(g.nodes, g.seg, g.st, g.tab, A, b, c, 0, n, y, F_3D, Y, P, ys)

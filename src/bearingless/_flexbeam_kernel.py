@@ -1,8 +1,7 @@
-r"""Compiled kernels of the flexbeam multiple-shooting method (numba, float64).
+r"""Compiled integration kernel of the flexbeam (numba, float64, no Python objects).
 
-The public interface is :mod:`bearingless.flexbeam`; this module holds the inner loops
-that must run compiled to meet the speed target (one equilibrium plus its exact tangent
-in well under 2 ms). No Python objects inside.
+The public interface is :mod:`bearingless.flexbeam`; the Newton iterations on top of
+this kernel are in :mod:`bearingless._flexbeam_shooting`.
 
 The initial-value problem along the flexbeam (undeformed arc length ``s`` [m], hub
 components, [H79] "Flexbeam Equilibrium Deflections", steps 4-5), with the tip force
@@ -15,22 +14,15 @@ components, [H79] "Flexbeam Equilibrium Deflections", steps 4-5), with the tip f
     m' = F \times r',
 
 ``D = diag(GJ, EI_flap, EI_lag)``, ``m`` the internal moment about ``r(s)``; so
-``m(s) = M_R - r(s) \times F`` (an invariant an explicit RK scheme keeps exactly, being
-linear). The state ``y = (r, C, m)`` has 15 components (``C`` row-major).
+``m(s) = M_R - r(s) \times F``, an invariant that an explicit Runge-Kutta scheme keeps
+exactly (it is linear). The state ``y = (r, C, m)`` has 15 components (``C``
+row-major). The scheme integrates with it the forward-mode sensitivities ``dy/dp`` by
+the *same* stages: that is exactly the derivative of the discrete map (explicit RK
+commutes with differentiation), so the Jacobians built on it are exact for the
+discrete equations.
 
-Multiple shooting: the grid is cut into ``S`` segments; the unknowns are the root moment
-``m_0 = M_R``, the state ``(r_i, C_i, m_i)`` at each interior segment node (the rotation
-updated multiplicatively, ``C_i <- exp([dtheta]x) C_i``) and, for a pose, ``F``. Each
-segment is integrated by a fixed-step explicit Runge-Kutta scheme together with its
-forward-mode sensitivities to ``(theta_i, m_i, F)``: the same stages integrate the
-variational equations, which is exactly the derivative of the discrete map (explicit RK
-commutes with differentiation), so every Jacobian here is exact for the discrete
-equations. ``S = 1`` is plain shooting from the root; more segments keep Newton's basin
-wide when tension makes the problem stiff (modes ``exp(+-k s)``, ``k = sqrt(T/EI)``).
-
-Symbols: ``F`` tip force [N], ``MR`` = ``m_0`` [N m], ``C0`` = ``C_hub_root``,
-``EA, GJ, EIf, EIl`` [N, N m^2] and their reciprocals ``iEA, ...``; ``cm = l / EI_min``
-[1/(N m)] turns moments into rotations for the scaled residuals.
+Symbols: ``F`` tip force [N], ``C0`` = ``C_hub_root``, ``EA, GJ, EIf, EIl`` [N, N m^2]
+and their reciprocals ``iEA, ...``.
 """
 
 from __future__ import annotations
@@ -43,15 +35,17 @@ from numba import njit
 from numpy.typing import NDArray
 
 __all__ = [
+    "N_STATE",
     "RK4",
     "RK6",
     "RK8",
-    "apply_step",
-    "assemble",
+    "dlog_inv_left",
+    "exp_so3",
     "integrate",
-    "integrate_segments",
-    "newton",
-    "stiffness",
+    "jit",
+    "log_so3",
+    "skew_into",
+    "spin",
 ]
 
 _Fn = TypeVar("_Fn", bound=Callable[..., Any])
@@ -60,17 +54,11 @@ IntArray = NDArray[np.int64]
 
 #: Components of the state ``(r, C, m)``.
 N_STATE = 15
-#: Sensitivity directions per segment: rotation ``theta`` (3), moment ``m`` (3), ``F`` (3).
-N_DIR = 9
-#: Newton status codes returned by :func:`newton`.
-CONVERGED, MAX_ITER, DIVERGED = 0, 1, 2
-#: Residual modes of :func:`newton`: tip moment given (dead loads) or tip pose given.
-LOADS, POSE = 0, 1
 
 
-def _jit(fn: _Fn) -> _Fn:
+def jit(fn: _Fn) -> _Fn:
     """Compile ``fn`` with numba (cached on disk), keeping its signature for mypy."""
-    return cast(_Fn, njit(cache=True, nogil=True)(fn))
+    return cast(_Fn, njit(cache=True, nogil=True, error_model="numpy")(fn))
 
 
 def _tableau(A: list[list[float]], b: list[float]) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -202,7 +190,7 @@ RK8 = _tableau(
 )
 
 
-@_jit
+@jit
 def _rhs(
     y: FloatArray,
     Y: FloatArray,
@@ -274,7 +262,7 @@ def _rhs(
         fY[j, 14] = dF0 * t1 - dF1 * t0 + F0 * dt1 - F1 * dt0
 
 
-@_jit
+@jit
 def integrate(
     nodes: FloatArray,
     seg: IntArray,
@@ -361,16 +349,16 @@ def integrate(
         ys[i + 1, :] = y
 
 
-@_jit
-def _skew(v: FloatArray, out: FloatArray) -> None:
+@jit
+def skew_into(v: FloatArray, out: FloatArray) -> None:
     """Write ``[v]x``."""
     out[0, 0], out[0, 1], out[0, 2] = 0.0, -v[2], v[1]
     out[1, 0], out[1, 1], out[1, 2] = v[2], 0.0, -v[0]
     out[2, 0], out[2, 1], out[2, 2] = -v[1], v[0], 0.0
 
 
-@_jit
-def _exp_so3(v: FloatArray, out: FloatArray) -> None:
+@jit
+def exp_so3(v: FloatArray, out: FloatArray) -> None:
     """Write ``exp([v]x)`` (Rodrigues, with the series near ``v = 0``)."""
     t2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
     if t2 < 1e-8:
@@ -381,15 +369,15 @@ def _exp_so3(v: FloatArray, out: FloatArray) -> None:
         a = np.sin(th) / th
         bb = (1.0 - np.cos(th)) / t2
     S = np.empty((3, 3))
-    _skew(v, S)
+    skew_into(v, S)
     for p in range(3):
         for q in range(3):
             SS = S[p, 0] * S[0, q] + S[p, 1] * S[1, q] + S[p, 2] * S[2, q]
             out[p, q] = (1.0 if p == q else 0.0) + a * S[p, q] + bb * SS
 
 
-@_jit
-def _log_so3(R: FloatArray, out: FloatArray) -> None:
+@jit
+def log_so3(R: FloatArray, out: FloatArray) -> None:
     """Write the rotation vector ``phi`` with ``exp([phi]x) = R``, ``|phi| <= pi``."""
     ct = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
     ct = min(1.0, max(-1.0, ct))
@@ -417,8 +405,8 @@ def _log_so3(R: FloatArray, out: FloatArray) -> None:
             out[q] = sgn * th * ax[q]
 
 
-@_jit
-def _dlog_inv_left(phi: FloatArray, out: FloatArray) -> None:
+@jit
+def dlog_inv_left(phi: FloatArray, out: FloatArray) -> None:
     r"""Write :math:`J_l^{-1}(\phi)`: ``dphi = J_l^-1 dpsi`` when ``dR = [dpsi]x R``."""
     t2 = phi[0] ** 2 + phi[1] ** 2 + phi[2] ** 2
     if t2 < 1e-8:
@@ -427,15 +415,15 @@ def _dlog_inv_left(phi: FloatArray, out: FloatArray) -> None:
         th = np.sqrt(t2)
         g = (1.0 - 0.5 * th * np.sin(th) / (1.0 - np.cos(th))) / t2
     S = np.empty((3, 3))
-    _skew(phi, S)
+    skew_into(phi, S)
     for p in range(3):
         for q in range(3):
             SS = S[p, 0] * S[0, q] + S[p, 1] * S[1, q] + S[p, 2] * S[2, q]
             out[p, q] = (1.0 if p == q else 0.0) - 0.5 * S[p, q] + g * SS
 
 
-@_jit
-def _spin(y_end: FloatArray, Yrow: FloatArray, out: FloatArray) -> None:
+@jit
+def spin(y_end: FloatArray, Yrow: FloatArray, out: FloatArray) -> None:
     r"""Write :math:`\mathrm{unskew}(dC\, C^T)`: the hub-frame rotation increment of ``dC``."""
     W = np.zeros((3, 3))
     for p in range(3):
@@ -445,389 +433,3 @@ def _spin(y_end: FloatArray, Yrow: FloatArray, out: FloatArray) -> None:
     out[0] = 0.5 * (W[2, 1] - W[1, 2])
     out[1] = 0.5 * (W[0, 2] - W[2, 0])
     out[2] = 0.5 * (W[1, 0] - W[0, 1])
-
-
-@_jit
-def integrate_segments(
-    nodes: FloatArray,
-    seg: IntArray,
-    st: FloatArray,
-    tab: FloatArray,
-    A: FloatArray,
-    b: FloatArray,
-    c: FloatArray,
-    sn: IntArray,
-    Rs: FloatArray,
-    Cs: FloatArray,
-    Ms: FloatArray,
-    F: FloatArray,
-    moment_dirs: bool,
-    force_dirs: bool,
-    ys: FloatArray,
-    yend: FloatArray,
-    Yend: FloatArray,
-) -> None:
-    """Integrate every segment from its start state ``(Rs[k], Cs[k], Ms[k])``.
-
-    Writes the node states ``ys``, the segment end states ``yend`` (S, 15) and the end
-    sensitivities ``Yend`` (S, 9, 15), rows ``0-2`` to the start rotation ``theta_k``
-    (``dC = [e_j]x C_k``; none for the clamped root segment), ``3-5`` to the start
-    moment ``m_k`` and ``6-8`` to ``F``. ``moment_dirs`` and ``force_dirs`` select the
-    groups computed; the other rows of ``Yend`` are left as they were.
-    """
-    S = sn.shape[0] - 1
-    y = np.empty(N_STATE)
-    E = np.empty((3, 3))
-    ev = np.zeros(3)
-    for k in range(S):
-        first = 0 if k > 0 else 3  # no rotation unknown at the clamped root
-        nd = 0
-        if moment_dirs:
-            nd += 6 - first
-        if force_dirs:
-            nd += 3
-        Y = np.zeros((nd, N_STATE))
-        P = np.zeros((3, nd))
-        rows = np.empty(nd, dtype=np.int64)
-        d = 0
-        if moment_dirs:
-            for j in range(first, 6):
-                rows[d] = j
-                if j < 3:  # dC = [e_j]x C_k
-                    ev[:] = 0.0
-                    ev[j] = 1.0
-                    _skew(ev, E)
-                    for p in range(3):
-                        for q in range(3):
-                            Y[d, 3 + 3 * p + q] = (
-                                E[p, 0] * Cs[k, 0, q]
-                                + E[p, 1] * Cs[k, 1, q]
-                                + E[p, 2] * Cs[k, 2, q]
-                            )
-                else:
-                    Y[d, 12 + j - 3] = 1.0
-                d += 1
-        if force_dirs:
-            for j in range(3):
-                rows[d] = 6 + j
-                P[j, d] = 1.0
-                d += 1
-        for q in range(3):
-            y[q] = Rs[k, q]
-            y[12 + q] = Ms[k, q]
-            for p in range(3):
-                y[3 + 3 * q + p] = Cs[k, q, p]
-        integrate(nodes, seg, st, tab, A, b, c, sn[k], sn[k + 1], y, F, Y, P, ys)
-        yend[k, :] = y
-        for d in range(nd):
-            Yend[k, rows[d], :] = Y[d, :]
-
-
-@_jit
-def assemble(
-    sn: IntArray,
-    Rs: FloatArray,
-    Cs: FloatArray,
-    Ms: FloatArray,
-    yend: FloatArray,
-    Yend: FloatArray,
-    mode: int,
-    M_tip: FloatArray,
-    r_t: FloatArray,
-    C_t: FloatArray,
-    length: float,
-    cm: float,
-    Rv: FloatArray,
-    J: FloatArray,
-) -> None:
-    """Write the scaled residual ``Rv`` and Jacobian ``J`` of the multiple-shooting system.
-
-    Unknowns (columns): ``m_0``; per interior node ``(r_i, theta_i, m_i)``; ``F`` in
-    ``POSE`` mode. Residuals (rows): per interior node the continuity of ``r``, ``C``
-    (``log(C_end C_i^T)``) and ``m``; at the tip ``m_end - M`` (``LOADS``) or
-    ``(r_end - r_t, log(C_end C_t^T))`` (``POSE``). Rows are made nondimensional by
-    ``1/l`` (positions) and ``cm`` (moments), columns by the units ``l`` (positions),
-    ``1/cm`` (moments) and ``1/(cm l)`` (force), so ``Rv`` and ``J`` are unit-free.
-    """
-    S = sn.shape[0] - 1
-    n = J.shape[0]
-    J[:, :] = 0.0
-    units = np.ones(n)
-    scale = np.ones(n)
-    units[0:3] = 1.0 / cm
-    for i in range(1, S):
-        base = 3 + 9 * (i - 1)
-        units[base : base + 3] = length
-        units[base + 6 : base + 9] = 1.0 / cm
-    for k in range(S - 1):
-        scale[9 * k : 9 * k + 3] = 1.0 / length
-        scale[9 * k + 6 : 9 * k + 9] = cm
-    tip = 9 * (S - 1)
-    if mode == POSE:
-        units[n - 3 : n] = 1.0 / (cm * length)
-        scale[tip : tip + 3] = 1.0 / length
-    else:
-        scale[tip : tip + 3] = cm
-    rho = np.empty(3)
-    Jl = np.empty((3, 3))
-    Rm = np.empty((3, 3))
-    Ce = np.empty((3, 3))
-    dpsi = np.empty(3)
-    for k in range(S):
-        last = k == S - 1
-        row = 9 * k
-        # residual blocks fed by this segment end: position, rotation, moment rows
-        r_row = row if (not last or mode == POSE) else -1
-        c_row = row + 3 if (not last or mode == POSE) else -1
-        m_row = row + 6 if not last else (row if mode == LOADS else -1)
-        for p in range(3):
-            for q in range(3):
-                Ce[p, q] = yend[k, 3 + 3 * p + q]
-        if r_row >= 0:
-            Rm[:, :] = Ce @ (Cs[k + 1].T if not last else C_t.T)
-            _log_so3(Rm, rho)
-            _dlog_inv_left(rho, Jl)
-            for q in range(3):
-                Rv[r_row + q] = yend[k, q] - (Rs[k + 1, q] if not last else r_t[q])
-                Rv[c_row + q] = rho[q]
-        if m_row >= 0:
-            for q in range(3):
-                Rv[m_row + q] = yend[k, 12 + q] - (Ms[k + 1, q] if not last else M_tip[q])
-        if not last:  # minus the next node's unknowns
-            base = 3 + 9 * k
-            JR = Jl @ Rm  # d rho = J_l^-1 (dpsi_end - R dtheta_next)
-            for p in range(3):
-                J[r_row + p, base + p] = -1.0
-                J[m_row + p, base + 6 + p] = -1.0
-                for q in range(3):
-                    J[c_row + p, base + 3 + q] = -JR[p, q]
-        if k > 0 and r_row >= 0:  # the start position shifts the segment rigidly
-            base = 3 + 9 * (k - 1)
-            for q in range(3):
-                J[r_row + q, base + q] += 1.0
-        for j in range(N_DIR):  # the segment's own start unknowns and F
-            if j < 3:
-                if k == 0:
-                    continue
-                col = 3 + 9 * (k - 1) + 3 + j
-            elif j < 6:
-                col = (j - 3) if k == 0 else 3 + 9 * (k - 1) + 6 + (j - 3)
-            else:
-                if mode != POSE:
-                    continue
-                col = n - 3 + (j - 6)
-            if r_row >= 0:
-                _spin(yend[k], Yend[k, j], dpsi)
-                for p in range(3):
-                    J[r_row + p, col] += Yend[k, j, p]
-                    J[c_row + p, col] += (
-                        Jl[p, 0] * dpsi[0] + Jl[p, 1] * dpsi[1] + Jl[p, 2] * dpsi[2]
-                    )
-            if m_row >= 0:
-                for p in range(3):
-                    J[m_row + p, col] += Yend[k, j, 12 + p]
-    for p in range(n):
-        Rv[p] *= scale[p]
-        for q in range(n):
-            J[p, q] *= scale[p] * units[q]
-
-
-@_jit
-def apply_step(
-    dx: FloatArray,
-    S: int,
-    mode: int,
-    Rs: FloatArray,
-    Cs: FloatArray,
-    Ms: FloatArray,
-    F: FloatArray,
-    length: float,
-    cm: float,
-) -> None:
-    """Add the scaled Newton step ``dx`` to the unknowns (rotations multiplicatively)."""
-    E = np.empty((3, 3))
-    v = np.empty(3)
-    for q in range(3):
-        Ms[0, q] += dx[q] / cm
-    for i in range(1, S):
-        base = 3 + 9 * (i - 1)
-        for q in range(3):
-            Rs[i, q] += dx[base + q] * length
-            v[q] = dx[base + 3 + q]
-            Ms[i, q] += dx[base + 6 + q] / cm
-        _exp_so3(v, E)
-        Cs[i, :, :] = E @ Cs[i]
-    if mode == POSE:
-        n = dx.shape[0]
-        for q in range(3):
-            F[q] += dx[n - 3 + q] / (cm * length)
-
-
-@_jit
-def newton(
-    nodes: FloatArray,
-    seg: IntArray,
-    st: FloatArray,
-    tab: FloatArray,
-    A: FloatArray,
-    b: FloatArray,
-    c: FloatArray,
-    sn: IntArray,
-    mode: int,
-    Rs: FloatArray,
-    Cs: FloatArray,
-    Ms: FloatArray,
-    F: FloatArray,
-    M_tip: FloatArray,
-    r_t: FloatArray,
-    C_t: FloatArray,
-    cm: float,
-    tol: float,
-    max_iter: int,
-    ys: FloatArray,
-    yend: FloatArray,
-    Yend: FloatArray,
-) -> tuple[int, float, int]:
-    r"""Solve the multiple-shooting equations by Newton; the unknowns are updated in place.
-
-    Parameters
-    ----------
-    sn
-        (S + 1,) node index of each segment boundary.
-    mode
-        ``LOADS``: ``F`` and the tip moment ``M_tip`` given; ``POSE``: the tip position
-        ``r_t`` and ``C_t = C_hub_tip`` given, ``F`` unknown.
-    Rs, Cs, Ms
-        (S, 3), (S, 3, 3), (S, 3): start position, rotation and moment of each segment;
-        ``Rs[0] = 0`` and ``Cs[0] = C_hub_root`` are the clamped root.
-    F
-        (3,) tip force [N].
-    cm
-        ``l / EI_min`` [1/(N m)].
-    tol, max_iter
-        Tolerance on the largest scaled residual [-], Newton iteration limit [-].
-    ys, yend, Yend
-        Outputs of the last evaluation (see :func:`integrate_segments`).
-
-    Returns
-    -------
-    tuple
-        ``(iterations, residual, status)``; a step that increases the residual 2-norm
-        is halved (at most 10 times in a row).
-    """
-    S = sn.shape[0] - 1
-    length = nodes[nodes.shape[0] - 1]
-    n = 9 * S - 6 if mode == LOADS else 9 * S - 3
-    Rv = np.empty(n)
-    J = np.empty((n, n))
-    Rs0, Cs0, Ms0, F0 = Rs.copy(), Cs.copy(), Ms.copy(), F.copy()
-    step = np.zeros(n)
-    norm_old = np.inf
-    halvings = 0
-    iters = 0
-    status = MAX_ITER
-    res = np.inf
-    while True:
-        integrate_segments(
-            nodes, seg, st, tab, A, b, c, sn, Rs, Cs, Ms, F, True, mode == POSE, ys, yend, Yend
-        )
-        assemble(sn, Rs, Cs, Ms, yend, Yend, mode, M_tip, r_t, C_t, length, cm, Rv, J)
-        res = 0.0
-        norm = 0.0
-        for q in range(n):
-            res = max(res, abs(Rv[q]))
-            norm += Rv[q] * Rv[q]
-        if not np.isfinite(norm):
-            res = norm = np.inf  # max() would drop a NaN
-        if res <= tol:
-            status = CONVERGED
-            break
-        if iters >= max_iter:
-            break
-        iters += 1
-        if norm >= norm_old:  # the step made things worse: backtrack along it
-            halvings += 1
-            if halvings > 10:
-                status = DIVERGED
-                break
-            step *= 0.5
-            Rs[:], Cs[:], Ms[:], F[:] = Rs0, Cs0, Ms0, F0
-            apply_step(step, S, mode, Rs, Cs, Ms, F, length, cm)
-            continue
-        halvings = 0
-        norm_old = norm
-        step[:] = np.linalg.solve(J, -Rv)
-        Rs0[:], Cs0[:], Ms0[:], F0[:] = Rs, Cs, Ms, F
-        apply_step(step, S, mode, Rs, Cs, Ms, F, length, cm)
-    return iters, res, status
-
-
-@_jit
-def stiffness(
-    nodes: FloatArray,
-    seg: IntArray,
-    st: FloatArray,
-    tab: FloatArray,
-    A: FloatArray,
-    b: FloatArray,
-    c: FloatArray,
-    sn: IntArray,
-    mode: int,
-    Rs: FloatArray,
-    Cs: FloatArray,
-    Ms: FloatArray,
-    F: FloatArray,
-    cm: float,
-    ys: FloatArray,
-    yend: FloatArray,
-    Yend: FloatArray,
-    K: FloatArray,
-) -> None:
-    r"""Write the exact tip stiffness ``K = d(F, M)/d(u, phi)`` (6, 6) at a converged state.
-
-    ``mode`` is the mode the state was converged in: after ``LOADS`` only the force
-    sensitivities are integrated (the others are those of the converged evaluation).
-    Implicit function theorem on the ``POSE`` system with the target at the current
-    tip pose: :math:`J\, dx = -\partial R/\partial(u_t, \phi_t)`, then ``dF`` is the
-    force part of ``dx`` and ``dM = dm_end``.
-    """
-    S = sn.shape[0] - 1
-    length = nodes[nodes.shape[0] - 1]
-    if mode == LOADS:
-        integrate_segments(
-            nodes, seg, st, tab, A, b, c, sn, Rs, Cs, Ms, F, False, True, ys, yend, Yend
-        )
-    n = 9 * S - 3
-    Rv = np.empty(n)
-    J = np.empty((n, n))
-    r_t = yend[S - 1, 0:3].copy()
-    C_t = np.empty((3, 3))
-    for p in range(3):
-        for q in range(3):
-            C_t[p, q] = yend[S - 1, 3 + 3 * p + q]
-    assemble(sn, Rs, Cs, Ms, yend, Yend, POSE, F, r_t, C_t, length, cm, Rv, J)
-    B = np.zeros((n, 6))
-    tip = 9 * (S - 1)
-    for q in range(3):
-        B[tip + q, q] = 1.0 / length  # scaled -dR/du_t
-        B[tip + 3 + q, 3 + q] = 1.0  # -dR/dphi_t at R = I
-    X = np.linalg.solve(J, B)
-    # unscale: moments by 1/cm, positions by l, force by 1/(cm l)
-    for q in range(6):
-        for p in range(3):
-            K[p, q] = X[n - 3 + p, q] / (cm * length)
-        for p in range(3):
-            dm = 0.0
-            k = S - 1
-            for j in range(N_DIR):
-                if j < 3:
-                    if k == 0:
-                        continue
-                    dx = X[3 + 9 * (k - 1) + 3 + j, q]
-                elif j < 6:
-                    col = (j - 3) if k == 0 else 3 + 9 * (k - 1) + 6 + (j - 3)
-                    dx = X[col, q] / cm
-                else:
-                    dx = X[n - 3 + (j - 6), q] / (cm * length)
-                dm += Yend[k, j, 12 + p] * dx
-            K[3 + p, q] = dm

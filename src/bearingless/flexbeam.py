@@ -23,12 +23,18 @@ Frames and sign conventions
 
 Numerics
 --------
-Shooting from the clamped root: given ``p = (F, M_R)`` the state ``(r, C)`` is an
-initial-value problem, integrated by a fixed-step explicit Runge-Kutta scheme
-(:data:`bearingless._flexbeam_kernel.RK8` by default) that carries the exact
-sensitivities of the discrete map. Dead loads: Newton on ``M_R`` (3 unknowns). Given a
-pose: Newton on ``p`` (6 unknowns). The tangent follows from the shooting Jacobian by
-the implicit function theorem, exact for the discrete equations.
+Shooting from the clamped root: given ``(F, M_R)`` the state ``(r, C, m)`` is an
+initial-value problem, integrated by a fixed-step explicit Runge-Kutta scheme (the
+order-8 weights of DOP853, 32 steps by default: discretization error below 1e-12 for
+the test cases) that carries the exact sensitivities of the discrete map. Dead loads:
+Newton on ``M_R`` (3 unknowns); a pose: Newton on ``(F, M_R)`` (6 unknowns). Under a
+large tension (``l sqrt(|F|/EI) > 2.5``) single shooting loses Newton's basin to the
+growing modes ``exp(k s)``, so the beam is cut into segments whose start states join
+the unknowns (multiple shooting; the discrete solution is the same). The tangent
+follows from the Jacobian by the implicit function theorem, exact for the discrete
+equations. Kernels: :mod:`bearingless._flexbeam_kernel` (integration) and
+:mod:`bearingless._flexbeam_shooting` (residuals, Jacobians); the paper's own scheme is
+:mod:`bearingless.flexbeam_paper`. Timings: ``docs/performance.md``.
 """
 
 from __future__ import annotations
@@ -36,15 +42,31 @@ from __future__ import annotations
 import functools
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
-from typing import Any, Protocol
+from dataclasses import replace
+from typing import Protocol
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from . import _flexbeam_kernel as _k
-from .errors import ConfigError, ConvergenceError
-from .frames import rotation_from_angles, vector_from_rotation
+from . import _flexbeam_shooting as _s
+from ._flexbeam_model import (
+    NO_POSE,
+    TABLEAU,
+    Array,
+    FlexbeamProperties,
+    FlexbeamSection,
+    FlexbeamSolution,
+    Shooting,
+    check_guess,
+    continuation,
+    cross,
+    fmt,
+    grid,
+    log_rotation,
+    segment_nodes,
+    vec3,
+)
+from .errors import ConvergenceError
 
 __all__ = [
     "FlexbeamProperties",
@@ -59,416 +81,6 @@ __all__ = [
 ]
 
 logger = logging.getLogger(__name__)
-
-Array = NDArray[np.float64]
-
-#: Runge-Kutta tableau used along the flexbeam (chosen by measurement, docs/performance.md).
-TABLEAU = _k.RK8
-
-
-def _require_positive(key: str, value: float, unit: str) -> float:
-    """Return ``value`` as a float, or raise :class:`ConfigError` naming ``key``."""
-    v = float(value)
-    if not (np.isfinite(v) and v > 0.0):
-        raise ConfigError(f"{key} = {value!r} {unit}: must be a finite number > 0")
-    return v
-
-
-@dataclass(frozen=True, slots=True, kw_only=True)
-class FlexbeamSection:
-    """Stiffnesses at one spanwise station of a tapered flexbeam."""
-
-    station: float  #: s, distance from the root [m]
-    axial_stiffness: float  #: EA [N]
-    flap_stiffness: float  #: EI flapwise, bending about e2 [N m^2]
-    lag_stiffness: float  #: EI chordwise, bending about e3 [N m^2]
-    torsion_stiffness: float  #: GJ [N m^2]
-
-
-@dataclass(frozen=True, slots=True, kw_only=True)
-class FlexbeamProperties:
-    """Flexbeam geometry and stiffness, [H79] Figs. 2-3.
-
-    With ``sections`` empty the scalar stiffnesses hold along the span; otherwise the
-    table replaces them: linear interpolation between stations, held constant before
-    the first and after the last station.
-    """
-
-    length: float  #: l [m]
-    axial_stiffness: float  #: EA [N]
-    flap_stiffness: float  #: EI flapwise, bending about the chordwise axis e2 [N m^2]
-    lag_stiffness: float  #: EI chordwise, bending about the flapwise axis e3 [N m^2]
-    torsion_stiffness: float  #: GJ [N m^2]
-    precone: float = 0.0  #: beta_f [rad]
-    prelag: float = 0.0  #: zeta_f, positive lead [rad]
-    pitch: float = 0.0  #: theta_f [rad]
-    sections: tuple[FlexbeamSection, ...] = ()
-
-    def __post_init__(self) -> None:
-        length = _require_positive("flexbeam.length", self.length, "m")
-        for name, unit in (
-            ("axial_stiffness", "N"),
-            ("flap_stiffness", "N m^2"),
-            ("lag_stiffness", "N m^2"),
-            ("torsion_stiffness", "N m^2"),
-        ):
-            _require_positive(f"flexbeam.{name}", getattr(self, name), unit)
-            for i, sec in enumerate(self.sections):
-                _require_positive(f"flexbeam.sections[{i}].{name}", getattr(sec, name), unit)
-        for name in ("precone", "prelag", "pitch"):
-            if not np.isfinite(float(getattr(self, name))):
-                raise ConfigError(f"flexbeam.{name} = {getattr(self, name)!r} rad: must be finite")
-        stations = [float(sec.station) for sec in self.sections]
-        for i, s in enumerate(stations):
-            if not (0.0 <= s <= length) or (i > 0 and s <= stations[i - 1]):
-                raise ConfigError(
-                    f"flexbeam.sections[{i}].station = {s!r} m: stations must increase "
-                    f"strictly within [0, flexbeam.length = {length!r} m]"
-                )
-
-    @classmethod
-    def uniform(
-        cls,
-        length: float,
-        EA: float,
-        EI_flap: float,
-        EI_lag: float,
-        GJ: float,
-        precone: float = 0.0,
-        prelag: float = 0.0,
-        pitch: float = 0.0,
-    ) -> FlexbeamProperties:
-        """Return a uniform flexbeam: ``l`` [m], ``EA`` [N], ``EI, GJ`` [N m^2], angles [rad]."""
-        return cls(
-            length=length,
-            axial_stiffness=EA,
-            flap_stiffness=EI_flap,
-            lag_stiffness=EI_lag,
-            torsion_stiffness=GJ,
-            precone=precone,
-            prelag=prelag,
-            pitch=pitch,
-        )
-
-    @classmethod
-    def from_config(cls, cfg: Any) -> FlexbeamProperties:
-        """Return the properties of ``cfg.flexbeam`` (any object with those attributes)."""
-        fb = cfg.flexbeam
-        sections = tuple(
-            FlexbeamSection(
-                station=float(s.station),
-                axial_stiffness=float(s.axial_stiffness),
-                flap_stiffness=float(s.flap_stiffness),
-                lag_stiffness=float(s.lag_stiffness),
-                torsion_stiffness=float(s.torsion_stiffness),
-            )
-            for s in getattr(fb, "sections", ())
-        )
-        return cls(
-            length=float(fb.length),
-            axial_stiffness=float(fb.axial_stiffness),
-            flap_stiffness=float(fb.flap_stiffness),
-            lag_stiffness=float(fb.lag_stiffness),
-            torsion_stiffness=float(fb.torsion_stiffness),
-            precone=float(fb.precone),
-            prelag=float(fb.prelag),
-            pitch=float(fb.pitch),
-            sections=sections,
-        )
-
-    @property
-    def C_hub_root(self) -> Array:
-        """Root frame in hub components, ``R3(zeta_f) R2(-beta_f) R1(theta_f)`` [-]."""
-        return np.asarray(rotation_from_angles(self.prelag, self.precone, self.pitch), float)
-
-    @property
-    def undeformed_tip(self) -> Array:
-        """Undeformed tip position ``l C_hub_root e1`` relative to the root [m]."""
-        return self.length * self.C_hub_root[:, 0]
-
-
-@dataclass(frozen=True, slots=True)
-class _Grid:
-    """Integration grid and interpolation table of one (properties, steps) pair."""
-
-    nodes: Array
-    seg: NDArray[np.int64]
-    st: Array
-    tab: Array
-    C0: Array
-    length: float
-    cm: float  #: l / min(EA l^2, EI, GJ) [1/(N m)], turns moments into rotations
-    ei_bending: float  #: min(EI_flap, EI_lag) along the span [N m^2]
-
-
-@functools.lru_cache(maxsize=64)
-def _grid(props: FlexbeamProperties, steps: int) -> _Grid:
-    """Return the grid: ``steps`` uniform steps with every table station as a node."""
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
-        raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
-    length = float(props.length)
-    keys = ("axial_stiffness", "torsion_stiffness", "flap_stiffness", "lag_stiffness")
-    rows = props.sections or (props,)
-    st = [float(getattr(r, "station", 0.0)) for r in rows]
-    tab = [[float(getattr(r, k)) for k in keys] for r in rows]
-    if st[0] > 0.0:
-        st.insert(0, 0.0)
-        tab.insert(0, tab[0])
-    if st[-1] < length:
-        st.append(length)
-        tab.append(tab[-1])
-    st_a = np.array(st)
-    nodes = np.union1d(np.linspace(0.0, length, steps + 1), st_a)
-    nodes = nodes[np.concatenate(([True], np.diff(nodes) > 1e-12 * length))]
-    nodes[-1] = length
-    mid = 0.5 * (nodes[1:] + nodes[:-1])
-    seg = np.clip(np.searchsorted(st_a, mid) - 1, 0, len(st_a) - 2).astype(np.int64)
-    tab_a = np.array(tab)
-    stiff_min = min(float(tab_a[:, 1:].min()), float(tab_a[:, 0].min()) * length**2)
-    for a in (nodes, seg, st_a, tab_a):
-        a.setflags(write=False)
-    C0 = props.C_hub_root
-    C0.setflags(write=False)
-    return _Grid(nodes, seg, st_a, tab_a, C0, length, length / stiff_min, float(tab_a[:, 2:].min()))
-
-
-#: Shooting segments per unit of ``k l = l sqrt(|F| / EI_min)``: Newton's basin for one
-#: segment shrinks like ``exp(-k l_segment)`` (the tensioned beam's growing modes).
-KL_PER_SEGMENT = 2.5
-
-
-def _segment_nodes(g: _Grid, force: float) -> NDArray[np.int64]:
-    """Return the node index of each segment boundary for a tip force magnitude [N]."""
-    n = g.nodes.size - 1
-    kl = g.length * np.sqrt(abs(force) / g.ei_bending)
-    return _split(n, int(min(n, max(1, np.ceil(kl / KL_PER_SEGMENT)))))
-
-
-@functools.lru_cache(maxsize=256)
-def _split(n: int, count: int) -> NDArray[np.int64]:
-    """Return ``count + 1`` node indices splitting ``n`` steps into near-equal segments."""
-    sn = np.unique(np.round(np.linspace(0, n, count + 1)).astype(np.int64))
-    sn.setflags(write=False)
-    return sn
-
-
-def _cross(a: Array, b: Array) -> Array:
-    """Return ``a x b`` along the last axis (``np.cross`` costs ~20 us a call)."""
-    return np.stack(
-        (
-            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
-            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
-        ),
-        axis=-1,
-    )
-
-
-def _readonly(a: ArrayLike) -> Array:
-    out = np.array(a, dtype=float)
-    out.setflags(write=False)
-    return out
-
-
-@dataclass(frozen=True, slots=True)
-class FlexbeamSolution:
-    """Flexbeam equilibrium: tip loads, tip pose, root loads, deformed shape, tangent.
-
-    All vectors in hub components; arrays are read-only copies.
-    """
-
-    tip_force: Array  #: F, force of the blade on the flexbeam tip (3,) [N]
-    tip_moment: Array  #: M, moment of the blade on the tip, about the tip (3,) [N m]
-    tip_displacement: Array  #: u = r_tip - l C_hub_root e1 (3,) [m]
-    tip_rotation: Array  #: C = C_hub_tip C_hub_root^T, elastic rotation (3, 3) [-]
-    root_force: Array  #: force of the hub on the flexbeam root, -F (3,) [N]
-    root_moment: Array  #: moment of the hub on the root, about the root, -M_R (3,) [N m]
-    stations: Array  #: s at the integration nodes (n,) [m]
-    positions: Array  #: r(s) relative to the root point (n, 3) [m]
-    rotations: Array  #: C_hub_section(s) (n, 3, 3) [-]
-    internal_moments: Array  #: m(s), moment of the outboard part about r(s) (n, 3) [N m]
-    iterations: int  #: Newton (or Levenberg-Marquardt: integrations) iterations [-]
-    residual: float  #: final nondimensional residual [-]
-    steps: int  #: uniform integration steps (0: adaptive integration) [-]
-    #: exact K = d(F, M)/d(u, phi) (6, 6) [N/m, N, N, N m]; None if not computed
-    stiffness: Array | None = field(default=None)
-
-    def __post_init__(self) -> None:
-        for name in (
-            "tip_force",
-            "tip_moment",
-            "tip_displacement",
-            "tip_rotation",
-            "root_force",
-            "root_moment",
-            "stations",
-            "positions",
-            "rotations",
-            "internal_moments",
-        ):
-            object.__setattr__(self, name, _readonly(getattr(self, name)))
-        if self.stiffness is not None:
-            object.__setattr__(self, "stiffness", _readonly(self.stiffness))
-        object.__setattr__(self, "iterations", int(self.iterations))
-        object.__setattr__(self, "residual", float(self.residual))
-        object.__setattr__(self, "steps", int(self.steps))
-
-    @property
-    def root_internal_moment(self) -> Array:
-        """``M_R = M + r_tip x F``, internal moment at the root about the root (3,) [N m]."""
-        return -self.root_moment
-
-    def to_dict(self) -> dict[str, Any]:
-        """Return the fields as JSON-ready Python lists and numbers."""
-        out: dict[str, Any] = {}
-        for name in self.__dataclass_fields__:
-            v = getattr(self, name)
-            out[name] = v.tolist() if isinstance(v, np.ndarray) else v
-        return out
-
-
-def _vec3(name: str, value: ArrayLike, unit: str) -> Array:
-    """Return ``value`` as a finite float (3,) array or raise ``ValueError`` naming it."""
-    v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} = {value!r} {unit}: expected 3 finite hub components")
-    return v
-
-
-def _fmt(v: ArrayLike) -> str:
-    return "(" + ", ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float)) + ")"
-
-
-def _log(C: ArrayLike) -> Array:
-    return np.asarray(vector_from_rotation(C), dtype=float)
-
-
-def _check_guess(guess: FlexbeamSolution | None) -> None:
-    if guess is not None and not isinstance(guess, FlexbeamSolution):
-        raise TypeError(f"guess = {guess!r}: expected a FlexbeamSolution or None")
-
-
-class _Shooting:
-    """Multiple-shooting unknowns and work arrays on one grid (mutable, internal only)."""
-
-    def __init__(self, g: _Grid, sn: NDArray[np.int64]) -> None:
-        S = sn.size - 1
-        self.g, self.sn, self.S = g, sn, S
-        self.Rs = np.zeros((S, 3))
-        self.Cs = np.empty((S, 3, 3))
-        self.Ms = np.zeros((S, 3))
-        self.F = np.zeros(3)
-        self.ys = np.empty((g.nodes.size, _k.N_STATE))
-        self.yend = np.empty((S, _k.N_STATE))
-        self.Yend = np.zeros((S, _k.N_DIR, _k.N_STATE))
-
-    def start(self, F: Array, M: Array, guess: FlexbeamSolution | None) -> None:
-        """Set the unknowns from a guessed shape, moments by transferring ``(F, M)``."""
-        g, nodes = self.g, self.g.nodes[self.sn[:-1]]
-        if guess is not None and guess.stations.size == g.nodes.size:
-            r = guess.positions[self.sn[:-1]]
-            C = guess.rotations[self.sn[:-1]]
-            r_tip = guess.positions[-1]
-        else:  # the undeformed beam
-            r = nodes[:, None] * g.C0[:, 0]
-            C = np.broadcast_to(g.C0, (self.S, 3, 3))
-            r_tip = g.length * g.C0[:, 0]
-            if guess is not None:
-                r_tip = guess.positions[-1]
-        self.Rs[:] = r
-        self.Rs[0] = 0.0
-        self.Cs[:] = C
-        self.Cs[0] = g.C0
-        self.F[:] = F
-        # [H79] step 3 at every segment node: m_k = M + (r_tip - r_k) x F
-        self.Ms[:] = M + _cross(r_tip - self.Rs, F)
-
-    def copy_from(self, other: _Shooting) -> None:
-        self.Rs[:], self.Cs[:], self.Ms[:], self.F[:] = other.Rs, other.Cs, other.Ms, other.F
-
-    def newton(
-        self, mode: int, M_tip: Array, r_t: Array, C_t: Array, tol: float, max_iter: int
-    ) -> tuple[int, float, int]:
-        g, (A, b, c) = self.g, TABLEAU
-        return _k.newton(
-            g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, mode, self.Rs, self.Cs, self.Ms,
-            self.F, M_tip, r_t, C_t, g.cm, tol, max_iter, self.ys, self.yend, self.Yend,
-        )  # fmt: skip
-
-    def stiffness(self, mode: int) -> Array:
-        g, (A, b, c) = self.g, TABLEAU
-        K = np.empty((6, 6))
-        _k.stiffness(
-            g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, mode, self.Rs, self.Cs, self.Ms,
-            self.F, g.cm, self.ys, self.yend, self.Yend, K,
-        )  # fmt: skip
-        return K
-
-    def solution(
-        self, M_tip: Array, K: Array, iters: int, res: float, steps: int, where: str
-    ) -> FlexbeamSolution:
-        """Return the solution; raise if the stretch ``1 + N/EA`` is not positive."""
-        g, ys, F = self.g, self.ys, self.F.copy()
-        EA = np.interp(g.nodes, g.st, g.tab[:, 0])
-        stretch = 1.0 + (ys[:, (3, 6, 9)] @ F) / EA
-        if not np.min(stretch) > 0.0:
-            raise ConvergenceError(
-                f"flexbeam equilibrium converged in {iters} iterations at {where} (residual "
-                f"{res:.1e}) to a state with axial stretch 1 + N/EA = {np.min(stretch):.3g} "
-                "<= 0: compression beyond EA, no physical equilibrium"
-            )
-        tip = self.yend[-1]
-        return FlexbeamSolution(
-            tip_force=F,
-            tip_moment=M_tip,
-            tip_displacement=tip[0:3] - g.length * g.C0[:, 0],
-            tip_rotation=tip[3:12].reshape(3, 3) @ g.C0.T,
-            root_force=-F,
-            root_moment=-self.Ms[0],
-            stations=g.nodes,
-            positions=ys[:, 0:3],
-            rotations=ys[:, 3:12].reshape(-1, 3, 3),
-            internal_moments=ys[:, 12:15],
-            iterations=iters,
-            residual=res,
-            steps=steps,
-            stiffness=K,
-        )
-
-
-#: Continuation increments: first fraction, smallest fraction before giving up.
-_FIRST_INCREMENT, _MIN_INCREMENT = 0.25, 1.0 / 1024.0
-
-
-def _continuation(
-    attempt: Callable[[float, float], tuple[int, float, int]],
-    accept: Callable[[float], None],
-    budget: int,
-) -> tuple[bool, int, float, float]:
-    """Follow a path from fraction 0 to 1 with adaptive increments.
-
-    ``attempt(done, target)`` runs one Newton solve at the fraction ``target`` from the
-    state accepted at ``done``; ``accept(target)`` keeps its result. Returns ``(ok,
-    iterations, residual, fraction reached)``.
-    """
-    done, dlam, total, res = 0.0, _FIRST_INCREMENT, 0, np.inf
-    while done < 1.0:
-        target = min(1.0, done + dlam)
-        iters, res, status = attempt(done, target)
-        total += iters
-        if status == _k.CONVERGED:
-            accept(target)
-            done = target
-            if iters <= 4:
-                dlam *= 2.0
-        else:
-            dlam *= 0.5
-            if dlam < _MIN_INCREMENT or total > budget:
-                return False, total, res, done
-    return True, total, res, done
-
-
-_NO_POSE = (np.zeros(3), np.eye(3))
 
 
 def solve_tip_loads(
@@ -533,34 +145,38 @@ def solve_tip_loads(
     >>> round(float(sol.tip_displacement[2]), 5)  # Bisshopp & Drucker (1945), PL^2/EI = 1
     0.30172
     """
-    _check_guess(guess)
-    g = _grid(props, steps)
-    F = _vec3("force", force, "N")
-    M = _vec3("moment", moment, "N m")
-    where = f"F = {_fmt(F)} N, M = {_fmt(M)} N m"
-    sh = _Shooting(g, _segment_nodes(g, float(np.linalg.norm(F))))
+    check_guess(guess)
+    g = grid(props, steps)
+    F = vec3("force", force, "N")
+    M = vec3("moment", moment, "N m")
+    where = f"F = {fmt(F)} N, M = {fmt(M)} N m"
+    sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
     sh.start(F, M, guess)
-    iters, res, status = sh.newton(_k.LOADS, M, *_NO_POSE, tol, max_iter)
-    if status != _k.CONVERGED:
+    iters, res, status, K = sh.newton(_s.LOADS, M, *NO_POSE, tol, max_iter)
+    if status != _s.CONVERGED:
         logger.info("flexbeam: Newton failed at %s (residual %.1e); continuing", where, res)
         F0 = guess.tip_force if guess is not None else np.zeros(3)
         M0 = guess.tip_moment if guess is not None else np.zeros(3)
-        kept = _Shooting(g, sh.sn)
+        kept = Shooting(g, sh.sn)
         kept.start(F0, M0, guess)
         kept_tip = [guess.positions[-1] if guess is not None else g.length * g.C0[:, 0]]
+        stiff = [K]
 
         def attempt(done: float, lam: float) -> tuple[int, float, int]:
             dF, dM = (lam - done) * (F - F0), (lam - done) * (M - M0)
             sh.copy_from(kept)
             sh.F += dF  # predictor: the load increment transferred along the last shape
-            sh.Ms += dM + _cross(kept_tip[0] - sh.Rs, dF)
-            return sh.newton(_k.LOADS, M0 + lam * (M - M0), *_NO_POSE, tol, max_iter)
+            sh.Ms += dM + cross(kept_tip[0] - sh.Rs, dF)
+            it, rs, stt, stiff[0] = sh.newton(
+                _s.LOADS, M0 + lam * (M - M0), *NO_POSE, tol, max_iter
+            )
+            return it, rs, stt
 
         def accept(lam: float) -> None:
             kept.copy_from(sh)
             kept_tip[0] = sh.yend[-1, 0:3].copy()
 
-        ok, more, res, lam = _continuation(attempt, accept, 20 * max_iter)
+        ok, more, res, lam = continuation(attempt, accept, 20 * max_iter)
         iters += more
         if not ok:
             raise ConvergenceError(
@@ -568,7 +184,7 @@ def solve_tip_loads(
                 f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, "
                 f"load continuation reached {lam:.3g} of the load)"
             )
-    K = sh.stiffness(_k.LOADS)
+        K = stiff[0]  # of the last increment, at the full load
     logger.debug("flexbeam: %s: %d iterations, residual %.1e", where, iters, res)
     return sh.solution(M, K, iters, res, steps, where)
 
@@ -624,23 +240,22 @@ def solve_tip_pose(
     :math:`((r_{tip} - r^*)/l,\ \log(C_{hub,tip} C^{*T}))`: the paper's six tip
     deflections of [H79] Eq. (3), in rotation-vector form.
     """
-    _check_guess(guess)
-    g = _grid(props, steps)
-    u = _vec3("displacement", displacement, "m")
+    check_guess(guess)
+    g = grid(props, steps)
+    u = vec3("displacement", displacement, "m")
     C = np.asarray(rotation, dtype=float)
     if C.shape != (3, 3) or not np.allclose(C.T @ C, np.eye(3), atol=1e-9):
         raise ValueError(f"rotation = {rotation!r}: expected a (3, 3) rotation matrix")
-    where = f"tip pose u = {_fmt(u)} m, phi = {_fmt(_log(C))} rad"
+    where = f"tip pose u = {fmt(u)} m, phi = {fmt(log_rotation(C))} rad"
     tip0 = g.length * g.C0[:, 0]
     if guess is not None:
         F, M = guess.tip_force, guess.tip_moment
     else:
         F, M = _pose_predictor(props, steps, u, C)
-    sh = _Shooting(g, _segment_nodes(g, float(np.linalg.norm(F))))
+    sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
     sh.start(F, M, guess)
-    iters, res, status = sh.newton(_k.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
-    if status == _k.CONVERGED:
-        K = sh.stiffness(_k.POSE)
+    iters, res, status, K = sh.newton(_s.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
+    if status == _s.CONVERGED:
         return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)
     logger.info("flexbeam: Newton failed at %s (residual %.1e); restarting", where, res)
     # fallbacks start from a dead-load equilibrium near the pose, whose shape is
@@ -661,14 +276,13 @@ def solve_tip_pose(
     total = iters + sol.iterations
     # second try: the pose Newton again, now from that equilibrium (a consistent shape)
     sh.start(sol.tip_force, sol.tip_moment, sol)
-    more, res, status = sh.newton(_k.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
+    more, res, status, K = sh.newton(_s.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
     total += more
-    if status == _k.CONVERGED:
-        K = sh.stiffness(_k.POSE)
+    if status == _s.CONVERGED:
         return sh.solution(sh.yend[-1, 12:15].copy(), K, total, res, steps, where)
 
     def mismatch(s: FlexbeamSolution) -> tuple[Array, float]:
-        e = np.r_[u - s.tip_displacement, _log(C @ s.tip_rotation.T)]
+        e = np.r_[u - s.tip_displacement, log_rotation(C @ s.tip_rotation.T)]
         return e, float(max(np.max(np.abs(e[0:3])) / g.length, np.max(np.abs(e[3:6]))))
 
     e, res = mismatch(sol)
@@ -722,7 +336,7 @@ def _pose_predictor(
         shortening += 0.5 * (
             4.0 * a * a * length**3 / 3.0 + 3.0 * a * b * length**4 + 1.8 * b * b * length**5
         )
-    FM = _zero_load_stiffness(props, steps) @ np.r_[u + shortening * C0[:, 0], _log(C)]
+    FM = _zero_load_stiffness(props, steps) @ np.r_[u + shortening * C0[:, 0], log_rotation(C)]
     return FM[0:3], FM[3:6]
 
 
@@ -781,7 +395,7 @@ class _TipLoadSolver(Protocol):
 
 def perturbation_scales(props: FlexbeamProperties) -> tuple[float, float]:
     """Return the units of ``epsilon``: ``min(EI, GJ) / l^2`` [N] and ``min(EI, GJ) / l`` [N m]."""
-    g = _grid(props, 1)
+    g = grid(props, 1)
     return 1.0 / (g.cm * g.length), 1.0 / g.cm
 
 
@@ -840,7 +454,7 @@ def tip_stiffness_perturbation(
         # [H79] Eq. (5): perturb the j-th load by epsilon and recompute the deflections
         pert = solve(props, solution.tip_force + dF, solution.tip_moment + dM, guess=solution)
         flex[0:3, j] = (pert.tip_displacement - solution.tip_displacement) / delta
-        flex[3:6, j] = _log(pert.tip_rotation @ solution.tip_rotation.T) / delta
+        flex[3:6, j] = log_rotation(pert.tip_rotation @ solution.tip_rotation.T) / delta
     return np.asarray(np.linalg.inv(flex), dtype=float)
 
 
@@ -895,32 +509,32 @@ def solve_pose_dependent(
     :math:`(F - F(u, C),\ M - M(u, C))`, Newton with the Jacobian
     :math:`\partial(F, M)/\partial x - J\,\partial(u, \phi)/\partial x`.
     """
-    _check_guess(guess)
-    g = _grid(props, steps)
+    check_guess(guess)
+    g = grid(props, steps)
     tip0 = g.length * g.C0[:, 0]
     A, b, c = TABLEAU
 
-    def applied(sh: _Shooting, lam: float) -> tuple[Array, Array, Array]:
+    def applied(sh: Shooting, lam: float) -> tuple[Array, Array, Array]:
         tip = sh.yend[-1]
         Fe, Me, Je = loads(tip[0:3] - tip0, tip[3:12].reshape(3, 3) @ g.C0.T)
-        ext = lam * np.r_[_vec3("loads F", Fe, "N"), _vec3("loads M", Me, "N m")]
+        ext = lam * np.r_[vec3("loads F", Fe, "N"), vec3("loads M", Me, "N m")]
         J = np.asarray(Je, dtype=float)
         if J.shape != (6, 6) or not np.all(np.isfinite(J)):
             raise ValueError(f"loads J = {Je!r}: expected a finite (6, 6) array")
         return ext[0:3], ext[3:6], lam * J
 
-    def evaluate(sh: _Shooting, lam: float) -> tuple[Array, Array]:
-        _k.integrate_segments(
+    def evaluate(sh: Shooting, lam: float) -> tuple[Array, Array]:
+        _s.integrate_segments(
             g.nodes, g.seg, g.st, g.tab, A, b, c, sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.F, True,
             True, sh.ys, sh.yend, sh.Yend,
         )  # fmt: skip
         n = 9 * sh.S - 3
         R, Jac = np.empty(n), np.empty((n, n))
         tip = sh.yend[-1]
-        # the POSE system about the current tip pose: its tip rows are d(pose)/dx
-        _k.assemble(
-            sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.yend, sh.Yend, _k.POSE, tip[12:15], tip[0:3],
-            tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, Jac,
+        # the POSE system about the tip pose just reached: its tip rows are d(pose)/dx
+        _s.assemble(
+            sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.yend, sh.Yend, _s.POSE, tip[12:15],
+            tip[0:3].copy(), tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, Jac,
         )  # fmt: skip
         Fe, Me, Je = applied(sh, lam)
         row = 9 * (sh.S - 1)
@@ -941,40 +555,20 @@ def solve_pose_dependent(
         Jac[row : row + 6] = unit[:, None] * (dload - Je @ dpose)
         return R, Jac
 
-    def newton(sh: _Shooting, lam: float) -> tuple[int, float, int]:
-        saved = _Shooting(g, sh.sn)
-        R, Jac = evaluate(sh, lam)
-        res, norm = float(np.max(np.abs(R))), float(R @ R)
-        for it in range(max_iter + 1):
-            if res <= tol:
-                return it, res, _k.CONVERGED
-            if it == max_iter or not np.isfinite(norm):
-                return it, res, _k.MAX_ITER
-            step: Array = np.asarray(np.linalg.solve(Jac, -R), dtype=float)
-            saved.copy_from(sh)
-            for _ in range(11):  # backtrack a step that increases the residual
-                _k.apply_step(step, sh.S, _k.POSE, sh.Rs, sh.Cs, sh.Ms, sh.F, g.length, g.cm)
-                R, Jac = evaluate(sh, lam)
-                if float(R @ R) < norm:
-                    break
-                sh.copy_from(saved)
-                step *= 0.5
-            else:
-                return it + 1, res, _k.DIVERGED
-            res, norm = float(np.max(np.abs(R))), float(R @ R)
-        return max_iter, res, _k.MAX_ITER
+    def newton(sh: Shooting, lam: float) -> tuple[int, float, int]:
+        return sh.damped_newton(lambda: evaluate(sh, lam), _s.POSE, tol, max_iter)
 
     if guess is not None:
         F, M = guess.tip_force, guess.tip_moment
     else:
         Fe, Me, _ = loads(np.zeros(3), np.eye(3))
-        F, M = _vec3("loads F", Fe, "N"), _vec3("loads M", Me, "N m")
-    sh = _Shooting(g, _segment_nodes(g, float(np.linalg.norm(F))))
+        F, M = vec3("loads F", Fe, "N"), vec3("loads M", Me, "N m")
+    sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
     sh.start(F, M, guess)
     iters, res, status = newton(sh, 1.0)
-    if status != _k.CONVERGED:
+    if status != _s.CONVERGED:
         # homotopy: scale the pose-dependent loads up from zero (the undeformed beam)
-        kept = _Shooting(g, sh.sn)
+        kept = Shooting(g, sh.sn)
         kept.start(np.zeros(3), np.zeros(3), None)
 
         def attempt(done: float, lam: float) -> tuple[int, float, int]:
@@ -984,14 +578,17 @@ def solve_pose_dependent(
         def accept(lam: float) -> None:
             kept.copy_from(sh)
 
-        ok, more, res, lam = _continuation(attempt, accept, 20 * max_iter)
+        ok, more, res, lam = continuation(attempt, accept, 20 * max_iter)
         iters += more
         if not ok:
             raise ConvergenceError(
                 f"flexbeam equilibrium under pose-dependent loads did not converge in "
-                f"{iters} iterations at F = {_fmt(sh.F)} N, M_R = {_fmt(sh.Ms[0])} N m "
+                f"{iters} iterations at F = {fmt(sh.F)} N, M_R = {fmt(sh.Ms[0])} N m "
                 f"(residual {res:.1e} > {tol:.1e}; load continuation reached {lam:.3g})"
             )
-    where = f"pose-dependent loads F = {_fmt(sh.F)} N, M_R = {_fmt(sh.Ms[0])} N m"
-    K = sh.stiffness(_k.POSE)
+    where = f"pose-dependent loads F = {fmt(sh.F)} N, M_R = {fmt(sh.Ms[0])} N m"
+    # the tangent of the converged state: the POSE system about its own tip pose
+    tip = sh.yend[-1]
+    C_tip = tip[3:12].reshape(3, 3).copy()
+    *_, K = sh.newton(_s.POSE, tip[12:15], tip[0:3].copy(), C_tip, np.inf, 0)
     return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)

@@ -1,0 +1,534 @@
+"""Flexbeam data: properties, the integration grid, the solution, the shooting state.
+
+The public names are re-exported by :mod:`bearingless.flexbeam`, which documents the
+conventions; this module holds the data structures the solvers share.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _flexbeam_kernel as _k
+from . import _flexbeam_shooting as _s
+from .errors import ConfigError, ConvergenceError
+from .frames import rotation_from_angles, vector_from_rotation
+
+Array = NDArray[np.float64]
+
+#: Runge-Kutta tableau used along the flexbeam (chosen by measurement, docs/performance.md).
+TABLEAU = _k.RK8
+
+
+def require_positive(key: str, value: float, unit: str) -> float:
+    """Return ``value`` as a float, or raise :class:`ConfigError` naming ``key``."""
+    v = float(value)
+    if not (np.isfinite(v) and v > 0.0):
+        raise ConfigError(f"{key} = {value!r} {unit}: must be a finite number > 0")
+    return v
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FlexbeamSection:
+    """Stiffnesses at one spanwise station of a tapered flexbeam."""
+
+    station: float  #: s, distance from the root [m]
+    axial_stiffness: float  #: EA [N]
+    flap_stiffness: float  #: EI flapwise, bending about e2 [N m^2]
+    lag_stiffness: float  #: EI chordwise, bending about e3 [N m^2]
+    torsion_stiffness: float  #: GJ [N m^2]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FlexbeamProperties:
+    """Flexbeam geometry and stiffness, [H79] Figs. 2-3.
+
+    With ``sections`` empty the scalar stiffnesses hold along the span; otherwise the
+    table replaces them: linear interpolation between stations, held constant before
+    the first and after the last station.
+    """
+
+    length: float  #: l [m]
+    axial_stiffness: float  #: EA [N]
+    flap_stiffness: float  #: EI flapwise, bending about the chordwise axis e2 [N m^2]
+    lag_stiffness: float  #: EI chordwise, bending about the flapwise axis e3 [N m^2]
+    torsion_stiffness: float  #: GJ [N m^2]
+    precone: float = 0.0  #: beta_f [rad]
+    prelag: float = 0.0  #: zeta_f, positive lead [rad]
+    pitch: float = 0.0  #: theta_f [rad]
+    sections: tuple[FlexbeamSection, ...] = ()
+
+    def __post_init__(self) -> None:
+        length = require_positive("flexbeam.length", self.length, "m")
+        for name, unit in (
+            ("axial_stiffness", "N"),
+            ("flap_stiffness", "N m^2"),
+            ("lag_stiffness", "N m^2"),
+            ("torsion_stiffness", "N m^2"),
+        ):
+            require_positive(f"flexbeam.{name}", getattr(self, name), unit)
+            for i, sec in enumerate(self.sections):
+                require_positive(f"flexbeam.sections[{i}].{name}", getattr(sec, name), unit)
+        for name in ("precone", "prelag", "pitch"):
+            if not np.isfinite(float(getattr(self, name))):
+                raise ConfigError(f"flexbeam.{name} = {getattr(self, name)!r} rad: must be finite")
+        stations = [float(sec.station) for sec in self.sections]
+        for i, s in enumerate(stations):
+            if not (0.0 <= s <= length) or (i > 0 and s <= stations[i - 1]):
+                raise ConfigError(
+                    f"flexbeam.sections[{i}].station = {s!r} m: stations must increase "
+                    f"strictly within [0, flexbeam.length = {length!r} m]"
+                )
+
+    @classmethod
+    def uniform(
+        cls,
+        length: float,
+        EA: float,
+        EI_flap: float,
+        EI_lag: float,
+        GJ: float,
+        precone: float = 0.0,
+        prelag: float = 0.0,
+        pitch: float = 0.0,
+    ) -> FlexbeamProperties:
+        """Return a uniform flexbeam: ``l`` [m], ``EA`` [N], ``EI, GJ`` [N m^2], angles [rad]."""
+        return cls(
+            length=length,
+            axial_stiffness=EA,
+            flap_stiffness=EI_flap,
+            lag_stiffness=EI_lag,
+            torsion_stiffness=GJ,
+            precone=precone,
+            prelag=prelag,
+            pitch=pitch,
+        )
+
+    @classmethod
+    def from_config(cls, cfg: Any) -> FlexbeamProperties:
+        """Return the properties of ``cfg.flexbeam`` (any object with those attributes)."""
+        fb = cfg.flexbeam
+        sections = tuple(
+            FlexbeamSection(
+                station=float(s.station),
+                axial_stiffness=float(s.axial_stiffness),
+                flap_stiffness=float(s.flap_stiffness),
+                lag_stiffness=float(s.lag_stiffness),
+                torsion_stiffness=float(s.torsion_stiffness),
+            )
+            for s in getattr(fb, "sections", ())
+        )
+        return cls(
+            length=float(fb.length),
+            axial_stiffness=float(fb.axial_stiffness),
+            flap_stiffness=float(fb.flap_stiffness),
+            lag_stiffness=float(fb.lag_stiffness),
+            torsion_stiffness=float(fb.torsion_stiffness),
+            precone=float(fb.precone),
+            prelag=float(fb.prelag),
+            pitch=float(fb.pitch),
+            sections=sections,
+        )
+
+    @property
+    def C_hub_root(self) -> Array:
+        """Root frame in hub components, ``R3(zeta_f) R2(-beta_f) R1(theta_f)`` [-]."""
+        return np.asarray(rotation_from_angles(self.prelag, self.precone, self.pitch), float)
+
+    @property
+    def undeformed_tip(self) -> Array:
+        """Undeformed tip position ``l C_hub_root e1`` relative to the root [m]."""
+        return self.length * self.C_hub_root[:, 0]
+
+
+@dataclass(frozen=True, slots=True)
+class Grid:
+    """Integration grid and interpolation table of one (properties, steps) pair."""
+
+    nodes: Array
+    seg: NDArray[np.int64]
+    st: Array
+    tab: Array
+    C0: Array
+    length: float
+    cm: float  #: l / min(EA l^2, EI, GJ) [1/(N m)], turns moments into rotations
+    ei_bending: float  #: min(EI_flap, EI_lag) along the span [N m^2]
+
+
+@functools.lru_cache(maxsize=64)
+def grid(props: FlexbeamProperties, steps: int) -> Grid:
+    """Return the grid: ``steps`` uniform steps with every table station as a node."""
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
+    length = float(props.length)
+    keys = ("axial_stiffness", "torsion_stiffness", "flap_stiffness", "lag_stiffness")
+    rows = props.sections or (props,)
+    st = [float(getattr(r, "station", 0.0)) for r in rows]
+    tab = [[float(getattr(r, k)) for k in keys] for r in rows]
+    if st[0] > 0.0:
+        st.insert(0, 0.0)
+        tab.insert(0, tab[0])
+    if st[-1] < length:
+        st.append(length)
+        tab.append(tab[-1])
+    st_a = np.array(st)
+    nodes = np.union1d(np.linspace(0.0, length, steps + 1), st_a)
+    nodes = nodes[np.concatenate(([True], np.diff(nodes) > 1e-12 * length))]
+    nodes[-1] = length
+    mid = 0.5 * (nodes[1:] + nodes[:-1])
+    seg = np.clip(np.searchsorted(st_a, mid) - 1, 0, len(st_a) - 2).astype(np.int64)
+    tab_a = np.array(tab)
+    stiff_min = min(float(tab_a[:, 1:].min()), float(tab_a[:, 0].min()) * length**2)
+    for a in (nodes, seg, st_a, tab_a):
+        a.setflags(write=False)
+    C0 = props.C_hub_root
+    C0.setflags(write=False)
+    return Grid(nodes, seg, st_a, tab_a, C0, length, length / stiff_min, float(tab_a[:, 2:].min()))
+
+
+#: Shooting segments per unit of ``k l = l sqrt(|F| / EI_min)``: Newton's basin for one
+#: segment shrinks like ``exp(-k l_segment)`` (the tensioned beam's growing modes).
+KL_PER_SEGMENT = 2.5
+
+
+def segment_nodes(g: Grid, force: float) -> NDArray[np.int64]:
+    """Return the node index of each segment boundary for a tip force magnitude [N]."""
+    n = g.nodes.size - 1
+    kl = g.length * np.sqrt(abs(force) / g.ei_bending)
+    return split(n, int(min(n, max(1, np.ceil(kl / KL_PER_SEGMENT)))))
+
+
+@functools.lru_cache(maxsize=256)
+def split(n: int, count: int) -> NDArray[np.int64]:
+    """Return ``count + 1`` node indices splitting ``n`` steps into near-equal segments."""
+    sn = np.unique(np.round(np.linspace(0, n, count + 1)).astype(np.int64))
+    sn.setflags(write=False)
+    return sn
+
+
+def cross(a: Array, b: Array) -> Array:
+    """Return ``a x b`` along the last axis (``np.cross`` costs ~20 us a call)."""
+    return np.stack(
+        (
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ),
+        axis=-1,
+    )
+
+
+def readonly(a: ArrayLike) -> Array:
+    out = np.array(a, dtype=float)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class FlexbeamSolution:
+    """Flexbeam equilibrium: tip loads, tip pose, root loads, deformed shape, tangent.
+
+    All vectors in hub components; arrays are read-only copies.
+    """
+
+    tip_force: Array  #: F, force of the blade on the flexbeam tip (3,) [N]
+    tip_moment: Array  #: M, moment of the blade on the tip, about the tip (3,) [N m]
+    tip_displacement: Array  #: u = r_tip - l C_hub_root e1 (3,) [m]
+    tip_rotation: Array  #: C = C_hub_tip C_hub_root^T, elastic rotation (3, 3) [-]
+    root_force: Array  #: force of the hub on the flexbeam root, -F (3,) [N]
+    root_moment: Array  #: moment of the hub on the root, about the root, -M_R (3,) [N m]
+    stations: Array  #: s at the integration nodes (n,) [m]
+    positions: Array  #: r(s) relative to the root point (n, 3) [m]
+    rotations: Array  #: C_hub_section(s) (n, 3, 3) [-]
+    internal_moments: Array  #: m(s), moment of the outboard part about r(s) (n, 3) [N m]
+    iterations: int  #: Newton (or Levenberg-Marquardt: integrations) iterations [-]
+    residual: float  #: final nondimensional residual [-]
+    steps: int  #: uniform integration steps (0: adaptive integration) [-]
+    #: exact K = d(F, M)/d(u, phi) (6, 6) [N/m, N, N, N m]; None if not computed
+    stiffness: Array | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        for name in (
+            "tip_force",
+            "tip_moment",
+            "tip_displacement",
+            "tip_rotation",
+            "root_force",
+            "root_moment",
+            "stations",
+            "positions",
+            "rotations",
+            "internal_moments",
+        ):
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+        if self.stiffness is not None:
+            object.__setattr__(self, "stiffness", readonly(self.stiffness))
+        object.__setattr__(self, "iterations", int(self.iterations))
+        object.__setattr__(self, "residual", float(self.residual))
+        object.__setattr__(self, "steps", int(self.steps))
+
+    @property
+    def root_internal_moment(self) -> Array:
+        """``M_R = M + r_tip x F``, internal moment at the root about the root (3,) [N m]."""
+        return -self.root_moment
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the fields as JSON-ready Python lists and numbers."""
+        out: dict[str, Any] = {}
+        for name in self.__dataclass_fields__:
+            v = getattr(self, name)
+            out[name] = v.tolist() if isinstance(v, np.ndarray) else v
+        return out
+
+
+def vec3(name: str, value: ArrayLike, unit: str) -> Array:
+    """Return ``value`` as a finite float (3,) array or raise ``ValueError`` naming it."""
+    v = np.asarray(value, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{name} = {value!r} {unit}: expected 3 finite hub components")
+    return v
+
+
+def fmt(v: ArrayLike) -> str:
+    return "(" + ", ".join(f"{x:.6g}" for x in np.asarray(v, dtype=float)) + ")"
+
+
+def log_rotation(C: ArrayLike) -> Array:
+    return np.asarray(vector_from_rotation(C), dtype=float)
+
+
+def check_guess(guess: FlexbeamSolution | None) -> None:
+    if guess is not None and not isinstance(guess, FlexbeamSolution):
+        raise TypeError(f"guess = {guess!r}: expected a FlexbeamSolution or None")
+
+
+class Shooting:
+    """Multiple-shooting unknowns and work arrays on one grid (mutable, internal only)."""
+
+    def __init__(self, g: Grid, sn: NDArray[np.int64]) -> None:
+        S = sn.size - 1
+        self.g, self.sn, self.S = g, sn, S
+        self.Rs = np.zeros((S, 3))
+        self.Cs = np.empty((S, 3, 3))
+        self.Ms = np.zeros((S, 3))
+        self.F = np.zeros(3)
+        self.ys = np.empty((g.nodes.size, _k.N_STATE))
+        self.yend = np.empty((S, _k.N_STATE))
+        self.Yend = np.zeros((S, _s.N_DIR, _k.N_STATE))
+
+    def start(self, F: Array, M: Array, guess: FlexbeamSolution | None) -> None:
+        """Set the unknowns from a guessed shape, moments by transferring ``(F, M)``."""
+        g, nodes = self.g, self.g.nodes[self.sn[:-1]]
+        if guess is not None and guess.stations.size == g.nodes.size:
+            r = guess.positions[self.sn[:-1]]
+            C = guess.rotations[self.sn[:-1]]
+            r_tip = guess.positions[-1]
+        else:  # the undeformed beam
+            r = nodes[:, None] * g.C0[:, 0]
+            C = np.broadcast_to(g.C0, (self.S, 3, 3))
+            r_tip = g.length * g.C0[:, 0]
+            if guess is not None:
+                r_tip = guess.positions[-1]
+        self.Rs[:] = r
+        self.Rs[0] = 0.0
+        self.Cs[:] = C
+        self.Cs[0] = g.C0
+        self.F[:] = F
+        # [H79] step 3 at every segment node: m_k = M + (r_tip - r_k) x F
+        self.Ms[:] = M + cross(r_tip - self.Rs, F)
+
+    def copy_from(self, other: Shooting) -> None:
+        self.Rs[:], self.Cs[:], self.Ms[:], self.F[:] = other.Rs, other.Cs, other.Ms, other.F
+
+    def evaluate(
+        self, mode: int, M_tip: Array, r_t: Array, C_t: Array, moments: bool, forces: bool
+    ) -> tuple[Array, Array]:
+        """Integrate the segments and return the scaled residual and Jacobian."""
+        g, (A, b, c) = self.g, TABLEAU
+        _s.integrate_segments(
+            g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, self.Rs, self.Cs, self.Ms,
+            self.F, moments, forces, self.ys, self.yend, self.Yend,
+        )  # fmt: skip
+        n = 9 * self.S - (6 if mode == _s.LOADS else 3)
+        R, J = np.empty(n), np.empty((n, n))
+        _s.assemble(
+            self.sn, self.Rs, self.Cs, self.Ms, self.yend, self.Yend, mode, M_tip, r_t, C_t,
+            g.length, g.cm, R, J,
+        )  # fmt: skip
+        return R, J
+
+    def step(self, dx: Array, mode: int) -> None:
+        """Add a scaled Newton step to the unknowns."""
+        _s.apply_step(dx, self.S, mode, self.Rs, self.Cs, self.Ms, self.F, self.g.length, self.g.cm)
+
+    def newton(
+        self, mode: int, M_tip: Array, r_t: Array, C_t: Array, tol: float, max_iter: int
+    ) -> tuple[int, float, int, Array]:
+        """Solve the shooting equations by Newton from the current unknowns.
+
+        Returns ``(iterations, residual, status, K)``, ``K`` the exact tip stiffness
+        (NaN unless converged).
+        """
+
+        def evaluate() -> tuple[Array, Array]:
+            return self.evaluate(mode, M_tip, r_t, C_t, True, mode == _s.POSE)
+
+        iters, res, status = self.damped_newton(evaluate, mode, tol, max_iter)
+        if status == _s.CONVERGED:
+            return iters, res, status, self.stiffness(mode)
+        return iters, res, status, np.full((6, 6), np.nan)
+
+    def damped_newton(
+        self, evaluate: Callable[[], tuple[Array, Array]], mode: int, tol: float, max_iter: int
+    ) -> tuple[int, float, int]:
+        """Run Newton on ``evaluate() -> (scaled residual, Jacobian)`` of these unknowns.
+
+        A step that increases the residual 2-norm is halved (at most 10 times in a
+        row); a singular Jacobian or a non-finite residual ends the iteration.
+        Returns ``(iterations, residual, status)``.
+        """
+        saved = Shooting(self.g, self.sn)
+        step: Array = np.zeros(0)
+        norm_old, halvings, iters = np.inf, 0, 0
+        while True:
+            R, J = evaluate()
+            with np.errstate(over="ignore", invalid="ignore"):  # a diverged iterate
+                norm = float(R @ R)
+            res = float(np.max(np.abs(R))) if np.isfinite(norm) else np.inf
+            if res <= tol:
+                return iters, res, _s.CONVERGED
+            if iters >= max_iter:
+                return iters, res, _s.MAX_ITER
+            iters += 1
+            if not norm < norm_old:  # the step made things worse: backtrack along it
+                halvings += 1
+                if halvings > 10:
+                    return iters, res, _s.DIVERGED
+                step *= 0.5
+                self.copy_from(saved)
+                self.step(step, mode)
+                continue
+            halvings, norm_old = 0, norm
+            try:
+                step = np.asarray(np.linalg.solve(J, -R), dtype=float)
+            except np.linalg.LinAlgError:  # a singular Jacobian (a bifurcation point)
+                return iters, res, _s.DIVERGED
+            saved.copy_from(self)
+            self.step(step, mode)
+
+    def stiffness(self, mode: int) -> Array:
+        r"""Return the exact tip stiffness ``K = d(F, M)/d(u, phi)`` at a converged state.
+
+        ``mode`` is the mode the state was just converged in (after ``LOADS`` only the
+        force sensitivities are integrated; the others are the converged evaluation's).
+        Implicit function theorem on the ``POSE`` system with the target at the current
+        tip pose: :math:`J\,dx = -\partial R/\partial(u_t, \phi_t)`; ``dF`` is the force
+        part of ``dx`` and ``dM = dm_end``.
+        """
+        g, S = self.g, self.S
+        if mode == _s.LOADS:
+            g_, (A, b, c) = g, TABLEAU
+            _s.integrate_segments(
+                g_.nodes, g_.seg, g_.st, g_.tab, A, b, c, self.sn, self.Rs, self.Cs,
+                self.Ms, self.F, False, True, self.ys, self.yend, self.Yend,
+            )  # fmt: skip
+        tip = self.yend[-1]
+        n = 9 * S - 3
+        R, J = np.empty(n), np.empty((n, n))
+        _s.assemble(
+            self.sn, self.Rs, self.Cs, self.Ms, self.yend, self.Yend, _s.POSE, tip[12:15],
+            tip[0:3].copy(), tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, J,
+        )  # fmt: skip
+        row = 9 * (S - 1)
+        B = np.zeros((n, 6))
+        B[row : row + 3, 0:3] = np.eye(3) / g.length  # scaled -dR/du_t
+        B[row + 3 : row + 6, 3:6] = np.eye(3)  # scaled -dR/dphi_t, at R = I
+        X = np.linalg.solve(J, B)
+        K = np.empty((6, 6))
+        force_unit = 1.0 / (g.cm * g.length)
+        K[0:3] = X[n - 3 :] * force_unit
+        # dM = dm_end through the last segment's rotation, moment and force unknowns
+        Y = self.Yend[-1][:, 12:15]  # (9 directions, 3)
+        base = 0 if S == 1 else 3 + 9 * (S - 2)
+        dM = Y[6:9].T @ X[n - 3 :] * force_unit
+        if S == 1:
+            dM += Y[3:6].T @ X[0:3] / g.cm
+        else:
+            dM += Y[0:3].T @ X[base + 3 : base + 6] + Y[3:6].T @ X[base + 6 : base + 9] / g.cm
+        K[3:6] = dM
+        return K
+
+    def solution(
+        self, M_tip: Array, K: Array, iters: int, res: float, steps: int, where: str
+    ) -> FlexbeamSolution:
+        """Return the solution; raise if the stretch ``1 + N/EA`` is not positive."""
+        g, ys, F = self.g, self.ys, self.F.copy()
+        EA = np.interp(g.nodes, g.st, g.tab[:, 0])
+        stretch = 1.0 + (ys[:, (3, 6, 9)] @ F) / EA
+        if not np.min(stretch) > 0.0:
+            raise ConvergenceError(
+                f"flexbeam equilibrium converged in {iters} iterations at {where} (residual "
+                f"{res:.1e}) to a state with axial stretch 1 + N/EA = {np.min(stretch):.3g} "
+                "<= 0: compression beyond EA, no physical equilibrium"
+            )
+        tip = self.yend[-1]
+        return FlexbeamSolution(
+            tip_force=F,
+            tip_moment=M_tip,
+            tip_displacement=tip[0:3] - g.length * g.C0[:, 0],
+            tip_rotation=tip[3:12].reshape(3, 3) @ g.C0.T,
+            root_force=-F,
+            root_moment=-self.Ms[0],
+            stations=g.nodes,
+            positions=ys[:, 0:3],
+            rotations=ys[:, 3:12].reshape(-1, 3, 3),
+            internal_moments=ys[:, 12:15],
+            iterations=iters,
+            residual=res,
+            steps=steps,
+            stiffness=K,
+        )
+
+
+#: Continuation increments: first fraction, smallest fraction before giving up.
+FIRST_INCREMENT, MIN_INCREMENT = 0.25, 1.0 / 1024.0
+
+
+def continuation(
+    attempt: Callable[[float, float], tuple[int, float, int]],
+    accept: Callable[[float], None],
+    budget: int,
+) -> tuple[bool, int, float, float]:
+    """Follow a path from fraction 0 to 1 with adaptive increments.
+
+    ``attempt(done, target)`` runs one Newton solve at the fraction ``target`` from the
+    state accepted at ``done``; ``accept(target)`` keeps its result. Returns ``(ok,
+    iterations, residual, fraction reached)``.
+    """
+    done, dlam, total, res = 0.0, FIRST_INCREMENT, 0, np.inf
+    while done < 1.0:
+        target = min(1.0, done + dlam)
+        iters, res, status = attempt(done, target)
+        total += iters
+        if status == _s.CONVERGED:
+            accept(target)
+            done = target
+            if iters <= 4:
+                dlam *= 2.0
+        else:
+            dlam *= 0.5
+            if dlam < MIN_INCREMENT or total > budget:
+                return False, total, res, done
+    return True, total, res, done
+
+
+NO_POSE = (np.zeros(3), np.eye(3))
+
+
+for _cls in (FlexbeamSection, FlexbeamProperties, FlexbeamSolution):
+    _cls.__module__ = "bearingless.flexbeam"
