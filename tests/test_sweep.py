@@ -1,5 +1,7 @@
-"""Tests of bearingless.sweep and bearingless.sweepio: points, links, grids, continuation,
-failed points, tracking, resume, files, and serial == parallel == Dask.
+"""Tests of bearingless.sweep and bearingless.sweepio: the sweep machinery end to end.
+
+Points, links, grids, continuation, failed points, tracking, resume, files, and
+serial == parallel == Dask.
 
 Most structural tests replace the analysis by a two-oscillator stand-in (``_Fake``) whose
 modes are known in closed form, so they test the sweep machinery, not the physics, in
@@ -72,21 +74,25 @@ class _Fake:
 def fake(monkeypatch: pytest.MonkeyPatch) -> Iterator[_Fake]:
     f = _Fake()
     monkeypatch.setattr(bearingless.sweep, "analyze", f)
-    yield f
+    return f
 
 
 def _assert_same(a: SweepResult, b: SweepResult) -> None:
     """Bitwise equality of two sweeps: points, modes, convergence and tracking."""
     assert a.status == b.status
-    assert a.keys == b.keys and a.shape == b.shape and a.links == b.links
+    assert a.keys == b.keys
+    assert a.shape == b.shape
+    assert a.links == b.links
     for k in a.parameters:
         assert np.array_equal(a.parameters[k], b.parameters[k]), k
     for p, q in zip(a.points, b.points, strict=True):
-        assert p is not None and q is not None
+        assert p is not None
+        assert q is not None
         assert (p.error, p.iterations, p.frame) == (q.error, q.iterations, q.frame)
         assert np.array_equal(p.residual, q.residual, equal_nan=True)
         if p.modes is None or q.modes is None:
-            assert p.modes is None and q.modes is None
+            assert p.modes is None
+            assert q.modes is None
             continue
         assert p.modes.labels == q.modes.labels
         for name in ("eigenvalues", "vectors", "participation", "weights"):
@@ -105,9 +111,12 @@ def _assert_same(a: SweepResult, b: SweepResult) -> None:
 def test_list_sweep_parameters_modes_and_convergence(fake: _Fake) -> None:
     values = [0.0, 0.05, 0.1, 0.15]
     result = sweep(load_config("nominal"), {"analysis.pitch": values})
-    assert result.shape == (4,) and result.complete and not result.grid
+    assert result.shape == (4,)
+    assert result.complete
+    assert not result.grid
     assert np.array_equal(result.parameters["analysis.pitch"], values)
-    assert result.status == ("ok",) * 4 and result.failures == ()
+    assert result.status == ("ok",) * 4
+    assert result.failures == ()
     assert np.array_equal(result.iterations, [7, 3, 3, 3])  # one cold start, then warm
     assert_allclose(result.residual, 1e-12)
     # the stand-in's configurations carry the swept value
@@ -146,13 +155,15 @@ def test_grid_is_row_major_and_rows_continue_from_the_previous_row(fake: _Fake) 
         load_config("nominal"),
         {"blade.precone": [0.0, 0.025, 0.05], "analysis.pitch": [0.0, 0.1, 0.2, 0.3]},
     )
-    assert result.grid and result.shape == (3, 4)
+    assert result.grid
+    assert result.shape == (3, 4)
     assert np.array_equal(result.parameters["blade.precone"], np.repeat([0.0, 0.025, 0.05], 4))
     assert np.array_equal(result.parameters["analysis.pitch"], np.tile([0.0, 0.1, 0.2, 0.3], 3))
     guesses = [g for _, g in fake.calls]
     # along each row from the previous point; a row's first point from the previous row's
     assert guesses == [None, 1.0, 2.0, 3.0] + [1.0, 1.0, 2.0, 3.0] * 2
-    assert len(result.tracking) == 3 and {t.line for t in result.tracks} == {0, 1, 2}
+    assert len(result.tracking) == 3
+    assert {t.line for t in result.tracks} == {0, 1, 2}
     assert result.track("a", line=2).points.tolist() == [8, 9, 10, 11]
     assert result.min_sigma().shape == (12,)
 
@@ -172,7 +183,8 @@ def test_keys_moved_together(fake: _Fake) -> None:
         {"analysis.pitch": [0.0, 0.1], "blade.precone": [0.01, 0.02]},
         grid=False,
     )
-    assert result.shape == (2,) and not result.grid
+    assert result.shape == (2,)
+    assert not result.grid
     assert [(c.analysis.pitch, c.blade.precone) for c, _ in fake.calls] == [
         (0.0, 0.01),
         (0.1, 0.02),
@@ -254,8 +266,10 @@ def test_failed_point_is_recorded_and_the_sweep_goes_on(monkeypatch: pytest.Monk
     ((index, params, message),) = result.failures
     assert (index, params) == (2, {"analysis.pitch": 0.2})
     assert message == "ConvergenceError: fake solve diverged at theta = 0.2"
-    assert result.points[2] is not None and result.points[2].modes is None
-    assert math.isnan(result.residual[2]) and result.iterations[2] == 0
+    assert result.points[2] is not None
+    assert result.points[2].modes is None
+    assert math.isnan(result.residual[2])
+    assert result.iterations[2] == 0
     # the point after a failure starts cold; the tracks skip the failed point
     assert [g for _, g in fake.calls][3] is None
     assert result.lines[0].tolist() == [0, 1, 3, 4]
@@ -281,7 +295,8 @@ def test_real_failures_invalid_value_and_no_convergence() -> None:
     result = sweep(cfg, {"solver.tolerance": [1e-10, 1e-300, 1e-10]})
     assert result.status == ("ok", "failed", "ok")
     assert result.failures[0][2].startswith("ConvergenceError: blade equilibrium did not converge")
-    assert result.points[0] is not None and result.points[2] is not None
+    assert result.points[0] is not None
+    assert result.points[2] is not None
     # the point after the failure started cold, exactly like the first point
     assert result.points[2].iterations == result.points[0].iterations
 
@@ -300,9 +315,11 @@ def test_tracks_follow_a_crossing_and_refine_with_interpolated_values(
     result = sweep(load_config("nominal"), {"analysis.pitch": values})
     a = result.track("a")
     assert_allclose(a.omega, np.sqrt((1 + 10 * values) ** 2 - 0.005**2), rtol=1e-12)
-    assert a.present.all() and np.nanmin(a.mac) > 0.999
+    assert a.present.all()
+    assert np.nanmin(a.mac) > 0.999
     refined = [cfg.analysis.pitch for cfg, guess in fake.calls[5:]]
-    assert refined and all(guess is None for _, guess in fake.calls[5:])
+    assert refined
+    assert all(guess is None for _, guess in fake.calls[5:])
     assert all(0.06 < x < 0.11 for x in refined)
     assert result.tracking[0].refined
 
@@ -315,7 +332,8 @@ def test_real_lag_track_is_the_same_mode_at_any_step() -> None:
     coarse = sweep(cfg, {"analysis.pitch": np.linspace(0.0, 0.3, 7)})
     fine = sweep(cfg, {"analysis.pitch": np.linspace(0.0, 0.3, 25)})
     lag, lag_fine = coarse.track(dof="zeta"), fine.track(dof="zeta")
-    assert lag.present.all() and lag_fine.present.all()
+    assert lag.present.all()
+    assert lag_fine.present.all()
     assert_allclose(lag.eigenvalues, lag_fine.eigenvalues[::4], rtol=1e-8)
     assert np.min(lag_fine.mac) > np.min(lag.mac)  # shapes converge as the step shrinks
     assert_allclose(lag.frequency_per_rev, lag.omega / cfg.rotor_speed, rtol=1e-15)
@@ -339,9 +357,12 @@ def test_files_read_back_exactly(tmp_path: Path, suffix: str) -> None:
     path = result.write(tmp_path / f"sweep{suffix}")
     again = read_sweep(path)
     _assert_same(result, again)
-    assert again.config == cfg and again.complete and again.chunk_size == result.chunk_size
+    assert again.config == cfg
+    assert again.complete
+    assert again.chunk_size == result.chunk_size
     text = path.read_text()
-    assert "bearingless" in text and '"hub_fixed"' in text  # version and configuration
+    assert "bearingless" in text
+    assert '"hub_fixed"' in text
 
 
 def _interrupted(cfg: Config, vary: dict[str, Any], after: int) -> SweepResult:
@@ -365,7 +386,8 @@ def test_resume_from_a_partial_file_equals_the_uninterrupted_run(
     cfg = load_config("nominal")
     vary = {"analysis.pitch": [0.0, 0.05, 0.1, 0.15, 0.2]}
     partial = _interrupted(cfg, vary, after=2)
-    assert partial.status == ("ok",) * 4 + ("pending",) and not partial.complete
+    assert partial.status == ("ok",) * 4 + ("pending",)
+    assert not partial.complete
     path = partial.write(tmp_path / f"partial{suffix}")
     seen: list[int] = []
     resumed = sweep(cfg, vary, resume=read_sweep(path), progress=lambda e: seen.append(e.done))
@@ -412,7 +434,9 @@ def test_local_processes_equal_the_serial_run_bitwise() -> None:
     seen: list[int] = []
     parallel = sweep(cfg, _VALUES, chunk_size=2, jobs=2, progress=lambda e: seen.append(e.done))
     _assert_same(serial, parallel)
-    assert sorted(seen) == seen and seen[-1] == 7 and len(seen) == 4  # one call per chunk
+    assert sorted(seen) == seen
+    assert seen[-1] == 7
+    assert len(seen) == 4
 
 
 @pytest.mark.parametrize("processes", [False, True], ids=["threads", "processes"])
