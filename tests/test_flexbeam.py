@@ -583,3 +583,65 @@ def test_paper_solution_has_no_exact_tangent() -> None:
 
 def test_docstring_examples_run() -> None:
     assert doctest.testmod(flexbeam, raise_on_error=True).attempted >= 1
+
+
+# --------------------------------------------------------------------------- multiple shooting
+
+#: tension-dominated: k l = sqrt(20) = 4.5 -> two segments by default
+F_TENSION = np.array([20.0, 1.0, 2.0])
+M_TENSION = np.array([0.1, -0.3, 0.2])
+
+
+@pytest.mark.parametrize("kl_per_segment", [0.5, 1e9], ids=["10 segments", "1 segment"])
+def test_multiple_shooting_gives_the_same_discrete_solution(
+    kl_per_segment: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    default = solve_tip_loads(PROPS_3D, F_TENSION, M_TENSION)
+    monkeypatch.setattr(_flexbeam_model, "KL_PER_SEGMENT", kl_per_segment)
+    other = solve_tip_loads(PROPS_3D, F_TENSION, M_TENSION)
+    # the same RK8 steps on the same grid, joined by continuity to tol = 1e-10: equal to
+    # the tolerance, and the exact tangents to the tolerance times the condition (~1e2)
+    assert_allclose(other.tip_displacement, default.tip_displacement, atol=1e-10)
+    assert_allclose(other.tip_rotation, default.tip_rotation, atol=1e-10)
+    K, K_ref = tip_stiffness(other), tip_stiffness(default)
+    assert scaled_error(K, K_ref) < 1e-8
+
+
+def test_tangent_with_many_segments_matches_central_difference() -> None:
+    props = unit_beam(EA=1e3, EI_lag=3.0, GJ=0.5)
+    F, M = np.array([100.0, 5.0, 10.0]), np.array([0.2, -0.5, 0.4])  # k l = 10: 5 segments
+    sol = solve_tip_loads(props, F, M)
+    flex = np.linalg.inv(tip_stiffness(sol))
+    errors = []
+    for h in (1e-2, 5e-3):
+        fd = np.empty((6, 6))
+        for j in range(6):
+            d = np.zeros(6)
+            d[j] = h
+            plus = solve_tip_loads(props, F + d[0:3], M + d[3:6], guess=sol)
+            minus = solve_tip_loads(props, F - d[0:3], M - d[3:6], guess=sol)
+            fd[0:3, j] = (plus.tip_displacement - minus.tip_displacement) / (2 * h)
+            fd[3:6, j] = vector_from_rotation(plus.tip_rotation @ minus.tip_rotation.T) / (2 * h)
+        errors.append(np.max(np.abs(fd - flex)) / np.max(np.abs(flex)))
+    # O(h^2): halving h divides the error by 4 (3.5 to 4.5 allowed)
+    assert 3.5 < errors[0] / errors[1] < 4.5, errors
+    assert errors[1] < 1e-6
+
+
+def test_pose_dependent_spring_under_high_tension() -> None:
+    # a pre-tensioned spring-restrained tip: k l = 10, multiple shooting throughout
+    props = unit_beam(EA=1e3, EI_lag=3.0, GJ=0.5)
+    k_u = 50.0
+
+    def loads(u: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        J = np.zeros((6, 6))
+        J[0:3, 0:3] = -k_u * np.eye(3)
+        return np.array([100.0, 5.0, 10.0]) - k_u * u, np.array([0.2, -0.5, 0.4]), J
+
+    sol = solve_pose_dependent(props, loads)
+    F, M, _ = loads(sol.tip_displacement, sol.tip_rotation)
+    assert_allclose(sol.tip_force, F, atol=1e-8)
+    assert_allclose(sol.tip_moment, M, atol=1e-9)
+    dead = solve_tip_loads(props, sol.tip_force, sol.tip_moment)
+    assert_allclose(dead.tip_displacement, sol.tip_displacement, atol=1e-9)
+    assert scaled_error(tip_stiffness(sol), tip_stiffness(dead)) < 1e-7

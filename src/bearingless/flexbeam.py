@@ -73,6 +73,7 @@ __all__ = [
     "FlexbeamSection",
     "FlexbeamSolution",
     "PoseLoads",
+    "perturbation_scales",
     "solve_pose_dependent",
     "solve_tip_loads",
     "solve_tip_pose",
@@ -536,6 +537,8 @@ def solve_pose_dependent(
             sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.yend, sh.Yend, _s.POSE, tip[12:15],
             tip[0:3].copy(), tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, Jac,
         )  # fmt: skip
+        if not np.all(np.isfinite(tip)):  # a diverged trial step: reject it
+            return np.full(n, np.inf), Jac
         Fe, Me, Je = applied(sh, lam)
         row = 9 * (sh.S - 1)
         dpose = Jac[row : row + 6].copy()

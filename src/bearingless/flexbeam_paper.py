@@ -151,8 +151,9 @@ def solve_tip_loads_paper(
         Tolerance on the largest Eq. (3) mismatch (displacements divided by ``l``,
         angles in rad) [-]; also the ``xtol`` and ``ftol`` of Levenberg-Marquardt.
     max_iter
-        Levenberg-Marquardt iterations; each costs seven integrations (one plus six
-        for the forward-difference Jacobian) [-].
+        Limit on the Levenberg-Marquardt residual evaluations, not counting the six
+        integrations of each forward-difference Jacobian (``max_nfev`` of
+        :func:`scipy.optimize.least_squares`) [-].
 
     Returns
     -------
@@ -208,7 +209,7 @@ def solve_tip_loads_paper(
         xtol=tol,
         ftol=tol,
         gtol=1e-15,
-        max_nfev=max_iter * (N_DEFLECTIONS + 1),
+        max_nfev=max_iter,  # scipy does not count the forward-difference evaluations
     )
     res = float(np.max(np.abs(fit.fun)))
     if res > tol:
