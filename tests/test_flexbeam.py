@@ -290,7 +290,7 @@ def test_eq5_perturbation_error_versus_epsilon() -> None:
     assert abs(log_slope(eps[small], err[small]) + 1.0) < 0.35, err
     a = np.exp(np.mean(np.log(err[big] / eps[big])))
     b = np.exp(np.mean(np.log(err[small] * eps[small])))
-    # b is the relative error of the re-solved deflections, delta ~ 1e-13 here; the
+    # b is the relative error of the re-solved deflections, delta ~ 5e-13 here; the
     # best epsilon is sqrt(b / a) ~ sqrt(delta), as [H79] says (within a factor 10)
     eps_opt = np.sqrt(b / a)
     assert 1e-15 < b < 1e-11, b

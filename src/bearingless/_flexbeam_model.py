@@ -97,7 +97,26 @@ class FlexbeamProperties:
         prelag: float = 0.0,
         pitch: float = 0.0,
     ) -> FlexbeamProperties:
-        """Return a uniform flexbeam: ``l`` [m], ``EA`` [N], ``EI, GJ`` [N m^2], angles [rad]."""
+        """Return a uniform flexbeam.
+
+        Parameters
+        ----------
+        length
+            ``l`` [m].
+        EA
+            Axial stiffness [N].
+        EI_flap, EI_lag
+            Flapwise (about ``e2``) and chordwise (about ``e3``) bending stiffness [N m^2].
+        GJ
+            Torsion stiffness [N m^2].
+        precone, prelag, pitch
+            Built-in angles ``beta_f, zeta_f, theta_f`` [rad].
+
+        Returns
+        -------
+        FlexbeamProperties
+            With no ``sections``.
+        """
         return cls(
             length=length,
             axial_stiffness=EA,
@@ -111,7 +130,21 @@ class FlexbeamProperties:
 
     @classmethod
     def from_config(cls, cfg: Any) -> FlexbeamProperties:
-        """Return the properties of ``cfg.flexbeam`` (any object with those attributes)."""
+        """Return the properties of a configuration's flexbeam.
+
+        Parameters
+        ----------
+        cfg
+            Any object with ``cfg.flexbeam.length, .axial_stiffness, .flap_stiffness,
+            .lag_stiffness, .torsion_stiffness, .precone, .prelag, .pitch`` and
+            ``.sections`` (each with ``.station`` and the four stiffnesses), in SI
+            units; :class:`bearingless.config.Config` is one.
+
+        Returns
+        -------
+        FlexbeamProperties
+            A validated copy.
+        """
         fb = cfg.flexbeam
         sections = tuple(
             FlexbeamSection(
@@ -278,7 +311,14 @@ class FlexbeamSolution:
         return -self.root_moment
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the fields as JSON-ready Python lists and numbers."""
+        """Return the fields as JSON-ready Python lists and numbers.
+
+        Returns
+        -------
+        dict
+            Field name to value: arrays as nested lists, ``stiffness`` None for a
+            solution of the paper's scheme.
+        """
         out: dict[str, Any] = {}
         for name in self.__dataclass_fields__:
             v = getattr(self, name)
@@ -528,7 +568,3 @@ def continuation(
 
 
 NO_POSE = (np.zeros(3), np.eye(3))
-
-
-for _cls in (FlexbeamSection, FlexbeamProperties, FlexbeamSolution):
-    _cls.__module__ = "bearingless.flexbeam"

@@ -395,7 +395,19 @@ class _TipLoadSolver(Protocol):
 
 
 def perturbation_scales(props: FlexbeamProperties) -> tuple[float, float]:
-    """Return the units of ``epsilon``: ``min(EI, GJ) / l^2`` [N] and ``min(EI, GJ) / l`` [N m]."""
+    """Return the load units of the ``epsilon`` of :func:`tip_stiffness_perturbation`.
+
+    Parameters
+    ----------
+    props
+        Flexbeam geometry and stiffnesses.
+
+    Returns
+    -------
+    tuple of float
+        ``min(EI, GJ) / l^2`` [N] and ``min(EI, GJ) / l`` [N m] (with ``EA l^2`` among
+        the stiffnesses compared, and the minimum over the spanwise table).
+    """
     g = grid(props, 1)
     return 1.0 / (g.cm * g.length), 1.0 / g.cm
 
