@@ -286,15 +286,6 @@ def test_bad_file_names_the_file(capsys: Any, write_toml: Any) -> None:
     )
 
 
-@pytest.mark.parametrize("command", ["sweep", "figures"])
-def test_later_commands_say_not_implemented(capsys: Any, command: str) -> None:
-    status, _, err = run(capsys, command)
-    assert status == 1
-    assert_one_line_error(
-        err, rf"bearingless: not implemented: 'bearingless {command}' is not implemented yet"
-    )
-
-
 # ---------------------------------------------------------------------------- flexbeam
 
 

@@ -10,7 +10,10 @@ milliseconds; the rest run the real hub-fixed analysis on a few points.
 
 from __future__ import annotations
 
+import io
+import json
 import math
+import re
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -474,3 +477,216 @@ def test_doctests() -> None:
     import doctest
 
     assert doctest.testmod(bearingless.sweep).failed == 0
+
+
+# --------------------------------------------------------------------------- command line
+
+
+def _run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    from bearingless.cli import main
+
+    status = main(list(argv))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_cli_sweep_writes_what_the_api_computes(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    out, png = tmp_path / "s.csv", tmp_path / "s.png"
+    status, stdout, err = _run(
+        capsys,
+        "sweep",
+        "case-I",
+        "--vary",
+        "analysis.pitch=0:0.2:3",
+        "--link",
+        "flexbeam.pitch=analysis.pitch",
+        "--out",
+        str(out),
+        "--plot",
+        str(png),
+    )
+    assert status == 0, err
+    assert err.splitlines() == [f"bearingless: wrote {out}", f"bearingless: wrote {png}"]
+    assert "\r" not in err  # no progress bar: stderr is not a terminal
+    assert stdout.startswith("sweep of case-I: analysis.pitch = 0..0.2 (3), 3 points, 0 failed")
+    assert "lag" in stdout
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    api = sweep(
+        load_config("case-I"),
+        {"analysis.pitch": [0.0, 0.1, 0.2]},
+        link={"flexbeam.pitch": "analysis.pitch"},
+    )
+    _assert_same(read_sweep(out), api)
+
+
+def test_cli_sweep_grid_json_and_stability_map(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    png = tmp_path / "map.png"
+    status, stdout, err = _run(
+        capsys,
+        "sweep",
+        "--vary",
+        "blade.precone=0,0.025",
+        "--vary",
+        "analysis.pitch=0:0.2:3",
+        "--json",
+        "--plot",
+        str(png),
+    )
+    assert status == 0, err
+    doc = json.loads(stdout)
+    assert doc["sweep"]["shape"] == [2, 3]
+    assert doc["sweep"]["grid"] is True
+    assert len(doc["points"]) == 6
+    assert doc["provenance"]["config"]["analysis"]["case"] == "hub_fixed"
+    assert png.exists()
+
+
+def test_cli_sweep_failed_points_exit_0_all_failed_exit_1(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    status, _, err = _run(capsys, "sweep", "--vary", "flexbeam.length=0.5,-0.5,0.6")
+    assert status == 0
+    assert err == (
+        "bearingless: 1 of 3 points failed; first at flexbeam.length = -0.5: ConfigError: "
+        "flexbeam.length = -0.5 m: must be > 0\n"
+    )
+    status, _, err = _run(capsys, "sweep", "--vary", "solver.tolerance=1e-300,1e-300")
+    assert status == 1
+    assert err.startswith("bearingless: numerical failure: all 2 points failed; first: ")
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--vary", "analysis.pich=0:1:2"], r"unknown key 'analysis\.pich'; did you mean"),
+        (["--vary", "analysis.pitch=0:x:2"], r"--vary analysis\.pitch=0:x:2: expected KEY="),
+        (["--vary", "analysis.pitch"], r"--vary analysis\.pitch: expected KEY="),
+        (["--vary", "analysis.pitch=0:1:0"], r"COUNT must be >= 1"),
+        (["--vary", "analysis.pitch=0,1", "--vary", "analysis.pitch=2"], r"given twice"),
+        (["--vary", "analysis.pitch=0,1", "--resume"], r"--resume needs --out FILE"),
+        (["--vary", "analysis.pitch=0,1", "--link", "flexbeam.pitch"], r"expected KEY=VARIED"),
+        (["--vary", "analysis.pitch=0,1", "--link", "blade.pitch=flexbeam.pitch"], r"not a var"),
+        (["--vary", "analysis.pitch=0,1", "--jobs", "0"], r"argument --jobs: 0 must be >= 1"),
+        (["--vary", "analysis.pitch=0,1", "--plot", "x.txt"], r"must end in \.png"),
+        ([], r"the following arguments are required: --vary"),
+    ],
+    ids=[
+        "unknown-key",
+        "bad-range",
+        "no-values",
+        "zero-count",
+        "twice",
+        "resume-without-out",
+        "bad-link",
+        "link-unvaried",
+        "jobs-0",
+        "plot-suffix",
+        "no-vary",
+    ],
+)
+def test_cli_sweep_bad_input_exits_2(
+    capsys: pytest.CaptureFixture[str], argv: list[str], message: str
+) -> None:
+    status, _, err = _run(capsys, "sweep", *argv)
+    assert status == 2
+    assert err.count("\n") == 1
+    assert err.startswith("bearingless: error: ")
+    assert re.search(message, err), err
+
+
+def test_cli_sweep_resume(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    cfg = load_config("nominal")
+    vary = {"analysis.pitch": [0.0, 0.05, 0.1, 0.15, 0.2]}
+    out = _interrupted(cfg, vary, after=1).write(tmp_path / "partial.json")
+    status, _, err = _run(
+        capsys,
+        "sweep",
+        "--vary",
+        "analysis.pitch=0,0.05,0.1,0.15,0.2",
+        "--out",
+        str(out),
+        "--resume",
+    )
+    assert status == 0, err
+    assert err.splitlines()[0] == f"bearingless: resuming {out}: 2 of 5 points done"
+    _assert_same(read_sweep(out), sweep(cfg, vary, chunk_size=2))
+    status, _, err = _run(
+        capsys, "sweep", "--vary", "analysis.pitch=0,0.1", "--out", str(out), "--resume"
+    )
+    assert status == 2
+    assert "resume: the partial sweep was run with a different" in err
+
+
+def test_cli_sweep_interrupted_keeps_the_chunks_done(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def stop(cfg: Config) -> bool:
+        if cfg.analysis.pitch == 0.2:
+            raise KeyboardInterrupt
+        return False
+
+    monkeypatch.setattr(bearingless.sweep, "analyze", _Fake(fail=stop))
+    out = tmp_path / "s.csv"
+    status, _, err = _run(
+        capsys,
+        "sweep",
+        "--vary",
+        "analysis.pitch=0,0.1,0.2",
+        "--chunk-size",
+        "2",
+        "--out",
+        str(out),
+    )
+    assert status == 130
+    assert err.splitlines() == [
+        f"bearingless: interrupted: 2 of 3 points in {out}; run again with --resume to continue",
+        "bearingless: interrupted",
+    ]
+    assert read_sweep(out).status == ("ok", "ok", "pending")
+
+
+def test_progress_bar_only_on_a_terminal() -> None:
+    from bearingless.cli import _ProgressBar
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    tty, pipe = Terminal(), io.StringIO()
+    for stream in (tty, pipe):
+        bar = _ProgressBar(stream)
+        bar.update(5, 10, 1, 1.0)
+        bar.close()
+    assert pipe.getvalue() == ""
+    assert "5/10 points, 1 failed, 1 s left" in tty.getvalue()
+
+
+def test_cli_sweep_on_a_dask_scheduler_equals_the_serial_run(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    distributed = pytest.importorskip("distributed", reason="the 'dask' extra is not installed")
+    out = tmp_path / "s.json"
+    with distributed.LocalCluster(
+        n_workers=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        status, _, err = _run(
+            capsys,
+            "sweep",
+            "--vary",
+            "analysis.pitch=0:0.3:4",
+            "--chunk-size",
+            "2",
+            "--scheduler",
+            cluster.scheduler_address,
+            "--out",
+            str(out),
+        )
+    assert status == 0, err
+    _assert_same(
+        read_sweep(out),
+        sweep(load_config("nominal"), {"analysis.pitch": np.linspace(0, 0.3, 4)}, chunk_size=2),
+    )

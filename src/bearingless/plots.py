@@ -37,7 +37,7 @@ from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from .errors import BearinglessError
-from .sweep import SweepResult, Track, describe_key
+from .sweep import MAX_PER_REV, SweepResult, Track, describe_key
 
 __all__ = [
     "parameter_label",
@@ -60,9 +60,6 @@ SYMBOLS: dict[str, str] = {
     "blade.prelag": r"$\zeta_b$",
     "control.torque_tube_stiffness": r"$K_\theta$",
 }
-
-#: Default upper frequency of the modes plotted [per rev].
-MAX_PER_REV = 3.0
 
 _SIGMA_LABEL = r"decay rate $\sigma$ [1/s] (stable $> 0$)"
 

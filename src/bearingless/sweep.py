@@ -57,12 +57,12 @@ import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ._validate import check_keys
+from ._validate import Integer, check_keys
 from .analysis import StabilityResult, analyze
 from .config import SECTIONS, Config, config_to_dict, replace_key
 from .errors import BearinglessError, ConfigError, NotImplementedAnalysisError
@@ -71,6 +71,7 @@ from .tracking import Tracking, track
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
+    "MAX_PER_REV",
     "PointResult",
     "SweepProgress",
     "SweepResult",
@@ -83,15 +84,22 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 Link = str | Callable[[Mapping[str, Any]], Any]
+_T = TypeVar("_T")
+_R = TypeVar("_R")
 
 #: Points per chunk by default: the unit of parallel work, checkpointing and resume.
 #: A cold start costs about one Newton iteration more than a warm one, so 1 point in 25
 #: starting cold costs under 1 % of a hub-fixed sweep.
 DEFAULT_CHUNK_SIZE = 25
+#: Upper frequency of the modes shown by default in tables and plots [per rev]: the
+#: rotor modes of [H79] (lag ~0.7, flap ~1.1, torsion ~2.5), not the stiff flexbeam ones.
+MAX_PER_REV = 3.0
 #: Intermediate points analysed per refinement of an ambiguous tracking step.
 REFINE_POINTS = 3
-#: Deepest recursive refinement of one step (at most 3 + 9 + 27 extra analyses).
-REFINE_DEPTH = 3
+#: Deepest recursive refinement of one step (at most 3 + 9 extra analyses): a step of
+#: 1/16 of the original. A true crossing stays a swap at any step (tracking.track), so
+#: each one costs the full 12 analyses; deeper refinement resolves nothing more there.
+REFINE_DEPTH = 2
 
 
 # --------------------------------------------------------------------------- keys
@@ -137,16 +145,19 @@ def describe_key(key: str) -> tuple[str, str]:
 
 
 def _axis(key: str, values: Any) -> tuple[int | float, ...]:
-    """Return the values of one varied key as a tuple of finite real numbers."""
+    """Return the values of one varied key: ints for an integer key, else floats."""
     if isinstance(values, str | bytes) or not isinstance(values, Iterable):
         values = [values]
+    integer = isinstance(_field(key).metadata.get("rule"), Integer)
     out: list[int | float] = []
     for v in values:
         if isinstance(v, np.generic):
             v = v.item()
         if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
             raise ConfigError(f"vary {key}: {v!r} is not a finite number")
-        out.append(int(v) if isinstance(v, numbers.Integral) else float(v))
+        if integer and not float(v).is_integer():
+            raise ConfigError(f"vary {key}: {v!r} is not an integer (the key takes integers)")
+        out.append(int(float(v)) if integer else float(v))
     if not out:
         raise ConfigError(f"vary {key}: no values")
     return tuple(out)
@@ -862,7 +873,7 @@ _EMPTY_TRACKING = Tracking(
 def _track_rows(plan: _Plan, points: Sequence[PointResult | None]) -> list[Tracking]:
     """Track the modes of each row through its converged points."""
     # an integer key (rotor.blades) has no intermediate values to refine with
-    integral = any(isinstance(v, int) for a in plan.axes for v in a)
+    integral = any(isinstance(a[0], int) for a in plan.axes)
     out = []
     for row in plan.rows():
         idx = _converged(points, row)
@@ -889,43 +900,44 @@ def _execute(
     tasks = [_Chunk(plan, a, b) for a, b in chunks]
     if client is not None:
         _execute_dask(tasks, client, done)
-    elif jobs > 1 and len(tasks) > 1:
-        _execute_local(tasks, jobs, done)
     else:
-        for task in tasks:
-            done(_run_chunk(task))
+        _caller_runs(_run_chunk, tasks, jobs, done)
 
 
-def _execute_local(
-    tasks: Sequence[_Chunk], jobs: int, done: Callable[[list[PointResult]], None]
+def _caller_runs(
+    fn: Callable[[_T], _R], tasks: Sequence[_T], jobs: int, done: Callable[[_R], None]
 ) -> None:
-    """``jobs - 1`` spawned worker processes take chunks from the front, this one from the back.
+    """Run ``fn`` on every task on ``jobs`` cores: spawned workers and this process.
 
-    The calling process works too ("caller runs"): ``jobs`` cores are busy, and the
-    second or so that a spawned interpreter needs to import numpy, scipy and numba and
-    load the cached kernels overlaps with useful work here instead of being waited for.
+    ``jobs - 1`` spawned worker processes take tasks from the front, this process takes
+    them from the back ("caller runs") until they meet; ``done(result)`` is called here
+    as each finishes. The calling process works too so that ``jobs`` cores are busy, and
+    the second or so that a spawned interpreter needs to import numpy, scipy and numba
+    and load the cached kernels overlaps with useful work instead of being waited for.
     'spawn' (not 'fork') because the caller may have threads (a Dask client, a GUI), and
-    because its behaviour is the same on every platform.
+    it behaves the same on every platform; a script calling this needs the usual
+    ``if __name__ == "__main__":`` guard.
     """
+    if jobs <= 1 or len(tasks) <= 1:
+        for task in tasks:
+            done(fn(task))
+        return
     context = multiprocessing.get_context("spawn")
     executor = ProcessPoolExecutor(max_workers=min(jobs - 1, len(tasks) - 1), mp_context=context)
     try:
-        futures: list[Future[list[PointResult]]] = [executor.submit(_run_chunk, t) for t in tasks]
+        futures: list[Future[_R]] = [executor.submit(fn, t) for t in tasks]
         pending = list(range(len(tasks)))
 
         def collect(block: bool) -> None:
             for i in list(pending):
-                f = futures[i]
-                if f.cancelled():
-                    continue
-                if block or f.done():
-                    done(f.result())
+                if block or futures[i].done():
+                    done(futures[i].result())
                     pending.remove(i)
 
         for i in reversed(range(len(tasks))):
-            if futures[i].cancel():  # not started by a worker: run it here
+            if i in pending and futures[i].cancel():  # not started by a worker: run it here
                 pending.remove(i)
-                done(_run_chunk(tasks[i]))
+                done(fn(tasks[i]))
             collect(block=False)
         collect(block=True)
     finally:
