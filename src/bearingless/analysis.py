@@ -4,9 +4,10 @@ The pipeline of [H79] for the hub-fixed (isolated blade) case: the nonlinear equ
 (:func:`bearingless.equilibrium.solve_equilibrium`), the exact linearization
 (:func:`bearingless.linearize.linearize_hub_fixed`) and the eigen-analysis
 (:func:`bearingless.modes.second_order_modes`). The coupled rotor-body cases
-(``air_resonance``, ``ground_resonance``) raise
-:class:`~bearingless.errors.NotImplementedAnalysisError` until they land, never a fake
-result.
+(``air_resonance``: hover, thrust trimmed to the weight, no gear; ``ground_resonance``:
+on the landing gear, thrust trimmed to ``analysis.thrust``, usually 0) add the body and
+the b blades (:mod:`bearingless.coupled`): the multiblade transform for identical
+blades, Floquet analysis otherwise.
 """
 
 from __future__ import annotations
@@ -16,22 +17,14 @@ from typing import Any
 
 import numpy as np
 
+from .blade import BLADE_MODE_LABELS
+from .coupled import RotorBodyModel, coupled_modes, floquet_analysis, trim_target
 from .equilibrium import Equilibrium, RotorModel, solve_equilibrium
 from .errors import NotImplementedAnalysisError
 from .linearize import LinearSystem, linearize_hub_fixed
 from .modes import Modes, second_order_modes
 
 __all__ = ["BLADE_MODE_LABELS", "StabilityResult", "analyze", "hub_fixed_modes"]
-
-#: Physical name of a mode dominated by each rotating-frame blade coordinate.
-BLADE_MODE_LABELS: dict[str, str] = {
-    "u": "flexbeam axial",
-    "v": "flexbeam chordwise",
-    "w": "flexbeam flapwise",
-    "zeta": "lag",
-    "beta": "flap",
-    "theta": "torsion",
-}
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,8 +35,10 @@ class StabilityResult:
     frame: str  #: "rotating" (hub fixed) or "fixed" (coupled rotor-body)
     rotor_speed: float  #: Omega [rad/s]
     equilibrium: Equilibrium
-    system: LinearSystem
+    system: LinearSystem | None  #: constant-coefficient system; None after Floquet
     modes: Modes
+    method: str = "eigenvalues"  #: "eigenvalues", "multiblade" or "floquet"
+    notes: tuple[str, ...] = ()  #: what the analysis did that a user should know
 
     def to_dict(self) -> dict[str, Any]:
         """Return the JSON of ``bearingless analyze --json`` (``docs/cli.md``).
@@ -56,6 +51,8 @@ class StabilityResult:
         return {
             "case": self.case,
             "frame": self.frame,
+            "method": self.method,
+            "notes": list(self.notes),
             "rotor_speed": self.rotor_speed,
             "equilibrium": self.equilibrium.to_dict(),
             "modes": [self.modes[j].to_dict() for j in range(len(self.modes))],
@@ -78,6 +75,7 @@ class StabilityResult:
             f"  tip displacement (u, v, w) = ({u[0]:.4e}, {u[1]:.4e}, {u[2]:.4e}) m",
             f"  tip angles (zeta, beta, theta) = ({eq.q[3]:.5f}, {eq.q[4]:.5f}, {eq.q[5]:.5f}) rad"
             f"  [{eq.iterations} iterations, residual {eq.residual:.1e}]",
+            *(f"note: {n}" for n in self.notes),
             "",
             f"{'mode':<20} {'sigma [1/s]':>12} {'omega [rad/s]':>14} {'zeta [-]':>10} "
             f"{'omega/Omega':>11}  {'stable':<6}  participation",
@@ -157,19 +155,57 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
         When the equilibrium does not converge.
     """
     case = cfg.analysis.case
-    if case != "hub_fixed":
-        raise NotImplementedAnalysisError(
-            f"analysis.case = {case!r}: the coupled rotor-body analysis is not implemented "
-            "yet (only 'hub_fixed')"
+    previous = None if guess is None else guess.equilibrium
+    if case == "hub_fixed":
+        rotor = RotorModel.from_config(cfg)
+        eq = solve_equilibrium(rotor, guess=previous)
+        system = linearize_hub_fixed(rotor, eq)
+        return StabilityResult(
+            case=case,
+            frame="rotating",
+            rotor_speed=rotor.blade.rotor_speed,
+            equilibrium=eq,
+            system=system,
+            modes=hub_fixed_modes(rotor, system),
         )
-    rotor = RotorModel.from_config(cfg)
-    eq = solve_equilibrium(rotor, guess=None if guess is None else guess.equilibrium)
-    system = linearize_hub_fixed(rotor, eq)
+    if cfg.aero.inflow in ("quasi_static", "dynamic"):
+        raise NotImplementedAnalysisError(
+            f"aero.inflow = {cfg.aero.inflow!r}: not implemented yet; use 'momentum' or a number"
+        )
+    model = RotorBodyModel.from_config(cfg)
+    eq = solve_equilibrium(model.rotor, trim_target(cfg), guess=previous)
+    Omega = model.rotor.blade.rotor_speed
+    if model.identical:
+        system, modes, variation = coupled_modes(model, eq)
+        note = (
+            f"multiblade transform: fixed-frame matrices constant to {variation:.1e} "
+            "(relative, over 7 azimuths)"
+        )
+        return StabilityResult(
+            case=case,
+            frame="fixed",
+            rotor_speed=Omega,
+            equilibrium=eq,
+            system=system,
+            modes=modes,
+            method="multiblade",
+            notes=(note,),
+        )
+    floq = floquet_analysis(model, eq)
+    failed = ", ".join(str(k) for k in cfg.lag_damper.inoperative)
+    note = (
+        f"blades differ (lag damper inoperative on blade {failed}): Floquet analysis of the "
+        f"periodic system by Hill's method with {floq.harmonics} harmonics (exponents "
+        f"settled to {floq.change:.1e}); frequencies are those of the dominant fixed-frame "
+        "harmonic"
+    )
     return StabilityResult(
         case=case,
-        frame="rotating",
-        rotor_speed=rotor.blade.rotor_speed,
+        frame="fixed",
+        rotor_speed=Omega,
         equilibrium=eq,
-        system=system,
-        modes=hub_fixed_modes(rotor, system),
+        system=None,
+        modes=floq.modes,
+        method="floquet",
+        notes=(note,),
     )

@@ -35,6 +35,7 @@ from .frames import angular_velocity_matrix, cross, rot1, rotation_from_angles
 
 __all__ = [
     "BLADE_DOFS",
+    "BLADE_MODE_LABELS",
     "BladeModel",
     "BladePose",
     "HubMotion",
@@ -47,6 +48,15 @@ Array = NDArray[Any]
 
 #: Degrees of freedom of one blade, in the order used everywhere ([H79] "Generalized Forces").
 BLADE_DOFS: tuple[str, ...] = ("u", "v", "w", "zeta", "beta", "theta")
+#: Physical name of a mode dominated by each blade coordinate (rotating frame).
+BLADE_MODE_LABELS: dict[str, str] = {
+    "u": "flexbeam axial",
+    "v": "flexbeam chordwise",
+    "w": "flexbeam flapwise",
+    "zeta": "lag",
+    "beta": "flap",
+    "theta": "torsion",
+}
 #: Slices of the translations and the rotation angles in a blade coordinate vector.
 TRANSLATION = slice(0, 3)
 ROTATION = slice(3, 6)

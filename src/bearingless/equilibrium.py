@@ -119,6 +119,8 @@ class BladeLoads:
     force: Array  #: (n, 3) [N]
     moment: Array  #: (n, 3) [N m]
     aero_force: Array  #: (n, 3) [N], the aerodynamic part of ``force``
+    external_force: Array  #: (n, 3) [N], inertia + gravity + aerodynamics (no hub attachment)
+    external_moment: Array  #: (n, 3) [N m], the same, about ``P``
     pose: BladePose
 
 
@@ -160,7 +162,15 @@ def blade_loads(
     Fa, Ma = aerodynamic_loads(model, pose, hub, inflow_ratio)
     Fc, Mc = control_loads(model, rotor.control, pose, control_input)
     M_ld = lag_damper_loads(rotor.control, q, qd)
-    return BladeLoads(force=F + Fa + Fc, moment=M + Ma + Mc + M_ld, aero_force=Fa, pose=pose)
+    F_ext, M_ext = F + Fa, M + Ma
+    return BladeLoads(
+        force=F_ext + Fc,
+        moment=M_ext + Mc + M_ld,
+        aero_force=Fa,
+        external_force=F_ext,
+        external_moment=M_ext,
+        pose=pose,
+    )
 
 
 def pitch_075(pose: BladePose) -> Array:
@@ -256,6 +266,13 @@ def solve_equilibrium(
     kind, value = target
     solve_inflow = rotor.inflow_is_solved
     lam_fixed = rotor.fixed_inflow_ratio()
+    if solve_inflow and kind == "thrust":
+        # Trimmed to a thrust, momentum theory gives the inflow directly (and Newton
+        # on lambda|lambda| = C_T/2 would converge only linearly at zero thrust).
+        radius = model.radius
+        c_t = value / (model.air_density * np.pi * radius**2 * (model.rotor_speed * radius) ** 2)
+        lam_fixed = float(np.sign(c_t) * np.sqrt(abs(c_t) / 2.0))
+        solve_inflow = False
     if guess is None:
         x = _initial_guess(rotor, target)
         fb_guess: FlexbeamSolution | None = None

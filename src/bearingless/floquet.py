@@ -65,10 +65,13 @@ from .modes import Modes, modes_from_eigenvectors, state_matrix
 
 __all__ = [
     "FloquetResult",
+    "HillResult",
     "floquet_first_order",
+    "floquet_hill",
     "floquet_second_order",
     "monodromy",
     "transition_samples",
+    "transition_samples_magnus",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -238,6 +241,95 @@ def transition_samples(
     return TransitionSamples(times=times, matrices=np.ascontiguousarray(mats), evaluations=calls)
 
 
+def transition_samples_magnus(
+    A: StateMatrix,
+    period: float,
+    n_samples: int = MIN_SAMPLES,
+    *,
+    rtol: float = 1e-9,
+    max_substeps: int = 512,
+) -> TransitionSamples:
+    r"""Sample the transition matrix by the fourth-order Magnus integrator.
+
+    Parameters
+    ----------
+    A
+        ``t -> A(t)``, real ``N x N`` [1/s], periodic with ``period``.
+    period
+        ``T`` [s].
+    n_samples
+        Number of equal intervals of the samples [-].
+    rtol
+        Accepted change of the monodromy matrix, relative to its largest entry, when
+        the substeps are doubled [-].
+    max_substeps
+        Largest number of Magnus steps per sample interval [-].
+
+    Returns
+    -------
+    TransitionSamples
+        ``Phi(t_j)``, ``t_j = j T / n_samples``, ``j = 0 .. n_samples``.
+
+    Raises
+    ------
+    ConvergenceError
+        If doubling the substeps up to ``max_substeps`` does not meet ``rtol``.
+
+    Notes
+    -----
+    Each step of length ``h`` (Blanes, Casas, Oteo & Ros, "The Magnus expansion and some
+    of its applications", Physics Reports 470, 2009, eq. (253)) is
+
+    .. math:: \Phi(t + h) = \exp\Bigl(	frac{h}{2}(A_1 + A_2)
+              + 	frac{\sqrt3}{12} h^2 [A_2, A_1]\Bigr)\,\Phi(t),
+
+    with ``A_1, A_2`` at the Gauss points ``t + (1/2 -+ sqrt(3)/6) h``. The matrix
+    exponential is exact for the constant part of ``A``, so stiff modes whose dynamics
+    barely vary with azimuth (the flexbeam translations of a rotor, hundreds of cycles
+    per revolution) do not limit the step as they limit an explicit Runge-Kutta
+    method; the error is set by the periodic part. The substeps per sample start at 2
+    and double until the monodromy changes by less than ``rtol``.
+    """
+    T = _check_period(period)
+    N = _eval_A(A, 0.0).shape[0]
+    c1, c2 = 0.5 - np.sqrt(3.0) / 6.0, 0.5 + np.sqrt(3.0) / 6.0
+    calls = 0
+
+    def run(substeps: int) -> FloatArray:
+        nonlocal calls
+        h = T / (n_samples * substeps)
+        out = np.empty((n_samples + 1, N, N))
+        Phi = np.eye(N)
+        out[0] = Phi
+        for j in range(n_samples):
+            for i in range(substeps):
+                t0 = (j * substeps + i) * h
+                A1 = _eval_A(A, t0 + c1 * h, N)
+                A2 = _eval_A(A, t0 + c2 * h, N)
+                calls += 2
+                Om = 0.5 * h * (A1 + A2) + (np.sqrt(3.0) / 12.0) * h * h * (A2 @ A1 - A1 @ A2)
+                Phi = scipy.linalg.expm(Om) @ Phi
+            out[j + 1] = Phi
+        return out
+
+    substeps = 2
+    coarse = run(substeps)
+    while True:
+        substeps *= 2
+        fine = run(substeps)
+        change = float(np.abs(fine[-1] - coarse[-1]).max() / np.abs(fine[-1]).max())
+        if change < rtol:
+            return TransitionSamples(
+                times=np.linspace(0.0, T, n_samples + 1), matrices=fine, evaluations=calls
+            )
+        if substeps >= max_substeps:
+            raise ConvergenceError(
+                f"Magnus transition matrix over T = {T} s: change {change:.1e} > {rtol:.0e} "
+                f"with {substeps} substeps per sample ({calls} evaluations of A)"
+            )
+        coarse = fine
+
+
 def monodromy(
     A: StateMatrix, period: float, *, rtol: float = RTOL, atol: float = ATOL
 ) -> FloatArray:
@@ -280,6 +372,7 @@ def floquet_first_order(
     rotor_speed: float | None = None,
     n_samples: int | None = None,
     rtol: float = RTOL,
+    method: str = "dop853",
 ) -> FloquetResult:
     """Return the Floquet modes of ``x' = A(t) x``.
 
@@ -308,6 +401,10 @@ def floquet_first_order(
         per cycle of the fastest eigenvalue of ``A(t)``.
     rtol
         Relative tolerance of the transition matrix [-].
+    method
+        ``"dop853"`` (:func:`transition_samples`) or ``"magnus"``
+        (:func:`transition_samples_magnus`, for systems with stiff, nearly
+        constant-coefficient modes).
 
     Returns
     -------
@@ -333,7 +430,12 @@ def floquet_first_order(
     n_s = _default_samples(A, T, N) if n_samples is None else int(n_samples)
     if n_s < 4:
         raise BearinglessError(f"n_samples = {n_samples}: must be >= 4")
-    samples = transition_samples(A, T, n_s, rtol=rtol)
+    if method == "dop853":
+        samples = transition_samples(A, T, n_s, rtol=rtol)
+    elif method == "magnus":
+        samples = transition_samples_magnus(A, T, n_s, rtol=rtol)
+    else:
+        raise BearinglessError(f"method = {method!r}: expected 'dop853' or 'magnus'")
     Phi_T = samples.matrices[-1]
     lam, V = np.linalg.eig(Phi_T)
     rep = np.flatnonzero(lam.imag >= 0.0)
@@ -406,6 +508,7 @@ def floquet_second_order(
     rotor_speed: float | None = None,
     n_samples: int | None = None,
     rtol: float = RTOL,
+    method: str = "dop853",
 ) -> FloquetResult:
     r"""Return the Floquet modes of ``M(t) q'' + C(t) q' + K(t) q = 0``.
 
@@ -432,6 +535,8 @@ def floquet_second_order(
         Samples per period, see :func:`floquet_first_order`.
     rtol
         Relative tolerance of the transition matrix [-].
+    method
+        Integrator of the transition matrix, see :func:`floquet_first_order`.
 
     Returns
     -------
@@ -483,6 +588,7 @@ def floquet_second_order(
         rotor_speed=rotor_speed,
         n_samples=n_samples,
         rtol=rtol,
+        method=method,
     )
 
 
@@ -546,3 +652,213 @@ def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     out = np.array(a, copy=True)
     out.setflags(write=False)
     return out
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class HillResult:
+    """Floquet exponents of a periodic second-order system by Hill's method."""
+
+    exponents: ComplexArray  #: s_j = -sigma_j + i omega_j [1/s], aligned with ``modes``
+    modes: Modes  #: labelled modes (dominant harmonic is the zeroth)
+    harmonics: int  #: truncation H: harmonics -H..H of the solution [-]
+    change: float  #: max |s(H) - s(H - 2)| / max |s| at acceptance [-]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the JSON-ready summary.
+
+        Returns
+        -------
+        dict
+            ``{"method": "hill", "harmonics", "change", "modes"}``.
+        """
+        return {
+            "method": "hill",
+            "harmonics": self.harmonics,
+            "change": self.change,
+            "modes": self.modes.to_dict()["modes"],
+        }
+
+
+_HILL_SAMPLES = 64  # azimuth quadrature: exact for trigonometric polynomials of degree < 32
+
+
+def _hill_pencil(
+    samples: FloatArray, Omega: float, H: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return the real Hill matrices for the basis ``1, cos psi, sin psi, ..., sin H psi``.
+
+    ``samples`` has shape ``(n_q, 3, n, n)``: ``(M, C, K)`` at ``n_q`` equally spaced
+    azimuths. The Galerkin products are exact while the degree of the coefficients plus
+    ``2 H`` stays below ``n_q``.
+    """
+    n_q, _, n, _ = samples.shape
+    psi = 2.0 * np.pi * np.arange(n_q) / n_q
+    basis = [np.ones(n_q)]
+    for m in range(1, H + 1):
+        basis += [np.cos(m * psi), np.sin(m * psi)]
+    Phi = np.array(basis)  # (2H+1, n_q)
+    norm = np.where(np.arange(2 * H + 1) == 0, 1.0, 0.5)
+    # G[a, b] = mean(phi_a X phi_b) / mean(phi_a^2), per matrix
+    G = np.einsum("aq,qxij,bq->xaibj", Phi, samples, Phi) / n_q
+    G /= norm[None, :, None, None, None]
+    size = (2 * H + 1) * n
+    Mh, Ch, Kh = (G[x].reshape(size, size) for x in range(3))
+    D = np.zeros((2 * H + 1, 2 * H + 1))
+    for m in range(1, H + 1):
+        c, s_ = 2 * m - 1, 2 * m
+        D[c, s_] = m * Omega  # (a cos + b sin)' = m Omega (b cos - a sin)
+        D[s_, c] = -m * Omega
+    Dn = np.kron(D, np.eye(n))
+    return Mh, 2.0 * Mh @ Dn + Ch, Mh @ Dn @ Dn + Ch @ Dn + Kh
+
+
+def _hill_representatives(
+    samples: FloatArray, Omega: float, H: int, weights: FloatArray
+) -> tuple[ComplexArray, ComplexArray]:
+    """Return the exponents whose eigenvector peaks in harmonic 0, and those vectors."""
+    M2, M1, M0 = _hill_pencil(samples, Omega, H)
+    size = M2.shape[0]
+    n = samples.shape[2]
+    A = np.block(
+        [
+            [np.zeros((size, size)), np.eye(size)],
+            [-np.linalg.solve(M2, M0), -np.linalg.solve(M2, M1)],
+        ]
+    )
+    lam, vec = np.linalg.eig(A)
+    R = vec[:size].reshape(2 * H + 1, n, -1)
+    # Complex harmonics -H..H of the solution from the real coefficients:
+    # a cos + b sin = (a - i b)/2 e^{i m psi} + (a + i b)/2 e^{-i m psi}.
+    X = np.empty_like(R)
+    X[H] = R[0]
+    for m in range(1, H + 1):
+        a_m, b_m = R[2 * m - 1], R[2 * m]
+        X[H + m] = 0.5 * (a_m - 1j * b_m)
+        X[H - m] = 0.5 * (a_m + 1j * b_m)
+    energy = np.einsum("i,mij->mj", weights, np.abs(X) ** 2)
+    center = energy[H] / np.maximum(energy.sum(axis=0), np.finfo(float).tiny)
+    scale = max(float(np.max(np.abs(lam))), Omega)
+    peak = np.argmax(energy, axis=0)
+    cand = [j for j in np.argsort(-center) if peak[j] == H and lam[j].imag > -1e-9 * scale]
+    # A mode split almost evenly between two harmonics can peak at harmonic 0 in two
+    # members of its family s + i k Omega; keep the one with the larger share. Members
+    # of one family have harmonic-shifted eigenvectors; distinct modes whose exponents
+    # differ by k Omega (a rotor's multiblade modes in vacuum) do not.
+    keep: list[int] = []
+    for j in cand:
+        duplicate = False
+        for i in keep:
+            k = (lam[j].imag - lam[i].imag) / Omega
+            kk = round(k)
+            if kk == 0 or abs(k - kk) > 1e-6 or abs(lam[j].real - lam[i].real) > 1e-7 * scale:
+                continue
+            if abs(kk) > 2 * H:
+                continue
+            lo, hi = max(kk, 0), 2 * H + 1 + min(kk, 0)
+            u = X[lo:hi, :, i].ravel()
+            w = X[lo - kk : hi - kk, :, j].ravel()
+            norm = float(np.linalg.norm(u) * np.linalg.norm(w))
+            corr = float(abs(np.vdot(u, w))) / max(norm, 1e-300)
+            if corr > 0.9:
+                duplicate = True
+                break
+        if not duplicate:
+            keep.append(int(j))
+    idx = np.array(keep, dtype=np.intp)
+    s, v = lam[idx], X[H][:, idx]
+    order = np.lexsort((-s.real, s.imag))
+    return s[order], v[:, order]
+
+
+def floquet_hill(
+    system: Callable[[float], tuple[ArrayLike, ArrayLike, ArrayLike]],
+    Omega: float,
+    dof_names: Sequence[str],
+    *,
+    weights: ArrayLike,
+    labels: Mapping[str, str] | None = None,
+    harmonics: int = 1,
+    max_harmonics: int = 15,
+    rtol: float = 1e-8,
+) -> HillResult:
+    r"""Return the Floquet exponents of a periodic system by Hill's (harmonic balance) method.
+
+    Parameters
+    ----------
+    system
+        ``psi -> (M, C, K)``, periodic in the azimuth ``psi = Omega t`` [rad], a
+        trigonometric polynomial of low degree (sampled at 64 azimuths).
+    Omega
+        Rotor speed [rad/s]; the period is ``2 pi / Omega``.
+    dof_names
+        Names of the ``n`` coordinates.
+    weights
+        Participation weights of the coordinates, positive (n,).
+    labels
+        Physical label of each coordinate name.
+    harmonics
+        First truncation ``H`` of the solution's harmonics ``-H..H`` [-].
+    max_harmonics
+        Largest truncation tried [-].
+    rtol
+        Accepted change of the exponents, relative to the largest, when ``H`` grows by 2.
+
+    Returns
+    -------
+    HillResult
+        Exponents and modes; the frequency of each is that of its dominant harmonic.
+
+    Raises
+    ------
+    ConvergenceError
+        If the exponents do not settle to ``rtol`` by ``max_harmonics`` or their number
+        changes with ``H``.
+
+    Notes
+    -----
+    With :math:`x(t) = e^{st}\sum_{m=-H}^{H} x_m e^{i m \Omega t}` (computed in the
+    equivalent real basis :math:`1, \cos m\psi, \sin m\psi`, so that the eigenproblem
+    is real) the periodic system becomes the quadratic eigenproblem of Hill's method
+    (Peters & Hohenemser 1971 and Bauchau & Nikishkov 2001 relate it to the transition
+    matrix)
+
+    .. math:: \sum_m \bigl[M_{n-m}(s + i m\Omega)^2 + C_{n-m}(s + i m\Omega) + K_{n-m}\bigr]
+              x_m = 0, \qquad n = -H..H.
+
+    Each Floquet exponent appears as a family :math:`s + i k\Omega`; the representative
+    is the member whose eigenvector has most of its weighted content in ``x_0``: the
+    frequency ambiguity of Floquet theory is resolved by eigenvector content, as in
+    :func:`floquet_first_order`. For weakly periodic systems (a rotor with one blade
+    different, in multiblade coordinates) few harmonics suffice and the stiff modes
+    cost nothing extra, unlike time integration of the transition matrix.
+    """
+    psis = 2.0 * np.pi * np.arange(_HILL_SAMPLES) / _HILL_SAMPLES
+    samples = np.array([np.stack([np.asarray(x, float) for x in system(p)]) for p in psis])
+    w = np.asarray(weights, dtype=np.float64)
+    n = samples.shape[2]
+    H = int(harmonics)
+    s_prev, _ = _hill_representatives(samples, Omega, H, w)
+    while True:
+        H += 2
+        s, v = _hill_representatives(samples, Omega, H, w)
+        scale = float(np.max(np.abs(s))) if s.size else 1.0
+        n_real = int(np.sum(np.abs(s.imag) < 1e-9 * scale))
+        complete = 2 * s.size - n_real == 2 * n
+        # Each exponent against the nearest of the previous truncation.
+        change = (
+            float(np.max(np.min(np.abs(s[:, None] - s_prev[None, :]), axis=1)) / scale)
+            if s.size and s_prev.size
+            else np.inf
+        )
+        if complete and change < rtol:
+            break
+        if max_harmonics <= H:
+            raise ConvergenceError(
+                f"Hill's method: exponents changed by {change:.1e} (> {rtol:.0e}) from "
+                f"H = {H - 2} to {H} harmonics, {s.size} representatives for {n} coordinates"
+            )
+        s_prev = s
+    modes = modes_from_eigenvectors(
+        s, v, dof_names=dof_names, weights=w, labels=labels, rotor_speed=Omega
+    )
+    return HillResult(exponents=modes.eigenvalues, modes=modes, harmonics=H, change=change)

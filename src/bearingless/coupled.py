@@ -1,0 +1,660 @@
+r"""Coupled rotor-body stability: b blades on a moving hub, multiblade transform, Floquet.
+
+[H79] "Linearized Perturbation Equations" and "Helicopter Aeromechanical Stability".
+Blade ``k`` sits at :math:`\psi_k = \psi + 2\pi(k-1)/b` in a hub frame that turns at
+``Omega`` about the body's shaft axis, so its frame is :math:`C_{I,k} = C_{I,body}
+R_3(\psi_k)` and, in blade-``k`` hub components,
+
+.. math:: v_h = R_3^T v_{hub}, \quad a_h = R_3^T a_{hub}, \quad
+          \omega_h = R_3^T\omega + \Omega n_3, \quad
+          \alpha_h = R_3^T(\alpha + \omega\times\Omega e_3), \quad g_h = R_3^T C^T g,
+
+with the hub-center motion of :mod:`bearingless.fuselage`. Every blade load of
+:mod:`bearingless.equilibrium` takes this hub motion exactly. The equations of motion,
+in the rotating frame with all blades individually, are
+
+* blade ``k``: :math:`T_k^T (L_{b,k} - L_{fb,k}) = 0` (as for the fixed hub);
+* body: :math:`\sum_k \bigl[V_h\cdot R_3 F^{e}_k + W\cdot R_3(M^{e}_k + r_{P,k}\times
+  F^{e}_k)\bigr] + Q_{body} = 0`, the virtual work of each blade's external loads
+  (inertia, gravity, aerodynamics: the forces between blade and hub do no work in a
+  rigid motion of the two) under a body motion with the blades held, plus the body's
+  own inertia, weight and landing gear. An anti-torque moment fixed in the body
+  (tail rotor or test stand) reacts the steady rotor torque, which is otherwise
+  unbalanced in yaw.
+
+Linearized about the hover equilibrium (all blades at the hub-fixed equilibrium, body
+at rest) by complex-step differentiation of these exact loads, the rotating-frame
+matrices depend on azimuth only through :math:`R_3(\psi_k)`, as trigonometric
+polynomials of degree at most 2. For identical blades the multiblade transform
+(:func:`bearingless.multiblade.to_fixed_frame`) removes the azimuth; we *verify* that
+(:func:`bearingless.multiblade.azimuth_variation`). Dissimilar blades (an inoperative lag
+damper) keep periodic coefficients and go to Floquet analysis
+(:func:`bearingless.floquet.floquet_second_order`), with the azimuth dependence
+reconstructed exactly from eight azimuth samples.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .blade import BLADE_DOFS, BLADE_MODE_LABELS, ROTATION, HubMotion
+from .equilibrium import Equilibrium, RotorModel, blade_loads
+from .floquet import HillResult, floquet_hill
+from .frames import angular_velocity_matrix, cross, rot3
+from .fuselage import BODY_LABELS, BodyModel, body_loads, body_motion
+from .linearize import LinearSystem
+from .modes import Modes, second_order_modes
+from .multiblade import (
+    azimuth_variation,
+    multiblade_names,
+    rotating_names,
+    to_fixed_frame,
+    whirl_index,
+)
+
+__all__ = [
+    "Residual",
+    "RotorBodyModel",
+    "coupled_modes",
+    "equations_of_motion",
+    "fixed_frame_labels",
+    "fixed_frame_system",
+    "floquet_analysis",
+    "rotating_frame_system",
+    "trim_target",
+]
+
+Array = NDArray[Any]
+_H = 1e-30  # complex step
+_N_AZIMUTH = 8  # samples reconstructing harmonics 0..2 of the azimuth dependence exactly
+
+
+@dataclass(frozen=True, slots=True)
+class RotorBodyModel:
+    """The b blades (each with its own control and damper state) and the body."""
+
+    rotor: RotorModel  #: blade with the nominal (working) lag damper
+    blades: tuple[RotorModel, ...]  #: per blade, with failed dampers removed
+    body: BodyModel
+
+    @classmethod
+    def from_config(cls, cfg: Any) -> RotorBodyModel:
+        """Return the rotor-body model of ``cfg``.
+
+        Parameters
+        ----------
+        cfg
+            A validated :class:`bearingless.config.Config`.
+
+        Returns
+        -------
+        RotorBodyModel
+            Blades ``1..b`` in order; blade ``k`` in ``lag_damper.inoperative`` has no
+            lag damper (spring and damping removed).
+        """
+        rotor = RotorModel.from_config(cfg)
+        failed = set(cfg.lag_damper.inoperative)
+        no_damper = dataclasses.replace(rotor.control, lag_damping=0.0, lag_stiffness=0.0)
+        broken = dataclasses.replace(rotor, control=no_damper)
+        blades = tuple(broken if k in failed else rotor for k in range(1, rotor.blade.blades + 1))
+        return cls(rotor=rotor, blades=blades, body=BodyModel.from_config(cfg))
+
+    @property
+    def b(self) -> int:
+        """Number of blades."""
+        return self.rotor.blade.blades
+
+    @property
+    def identical(self) -> bool:
+        """Whether all blades are the same (the multiblade transform applies)."""
+        return all(blade is self.rotor for blade in self.blades)
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        """Rotating-frame coordinate names: blade-major, then the active body ones."""
+        return rotating_names(BLADE_DOFS, self.b) + self.body.dofs
+
+
+def trim_target(cfg: Any) -> tuple[str, float]:
+    """Return the equilibrium target of a coupled case: ``("thrust", T [N])``.
+
+    Parameters
+    ----------
+    cfg
+        A validated configuration; ``analysis.thrust = "weight"`` means
+        ``(m_f + b m) g``.
+
+    Returns
+    -------
+    tuple
+        ``("thrust", T)``; in vacuum (no thrust to trim) ``("pitch", analysis.pitch)``.
+    """
+    if cfg.aero.air_density == 0.0:
+        return ("pitch", cfg.analysis.pitch)
+    thrust = cfg.analysis.thrust
+    if thrust == "weight":
+        weight = cfg.fuselage.mass + cfg.rotor.blades * cfg.blade.mass
+        return ("thrust", weight * cfg.analysis.gravity)
+    return ("thrust", float(thrust))
+
+
+def _hub_motion(
+    model: RotorBodyModel, psi_k: Array, z: Array, zd: Array, zdd: Array
+) -> tuple[Any, HubMotion, Array, Array]:
+    """Return the body motion and the hub motion in each row's blade frame."""
+    body = model.body
+    motion = body_motion(body, z, zd, zdd)
+    v, a, V = motion.point(np.array([0.0, 0.0, body.hub_height]))
+    R = rot3(psi_k)  # body <- blade-k hub frame, (n, 3, 3)
+    Rt = np.swapaxes(R, 1, 2)
+    Omega = model.rotor.blade.rotor_speed
+    e3 = np.array([0.0, 0.0, 1.0])
+
+    def to_hub(x: Array) -> Array:
+        return (Rt @ x[:, :, None])[:, :, 0]
+
+    hub = HubMotion(
+        velocity=to_hub(v),
+        acceleration=to_hub(a),
+        angular_velocity=to_hub(motion.omega) + Omega * e3,
+        angular_acceleration=to_hub(motion.alpha + Omega * cross(motion.omega, e3)),
+        gravity=to_hub(motion.gravity),
+    )
+    return motion, hub, R, V
+
+
+@dataclass(frozen=True, slots=True)
+class Residual:
+    """Nonlinear equations of motion evaluated at one state (zero on a trajectory)."""
+
+    blades: Array  #: (b, 6) generalized residual of each blade, T^T (L_b - L_fb) [N, N m]
+    body: Array  #: (4,) generalized residual of the body coordinates [N, N m]
+    flexbeams: tuple[Any, ...]  #: flexbeam solutions per blade (warm starts for the next call)
+
+
+def equations_of_motion(
+    model: RotorBodyModel,
+    eq: Equilibrium,
+    psi: float,
+    q: Array,
+    qd: Array,
+    qdd: Array,
+    z: Array,
+    zd: Array,
+    zdd: Array,
+    guesses: tuple[Any, ...] | None = None,
+) -> Residual:
+    """Return the exact nonlinear residual of the rotor-body equations of motion.
+
+    Parameters
+    ----------
+    model
+        The rotor-body model.
+    eq
+        The equilibrium whose control input and inflow are held.
+    psi
+        Azimuth of blade 1 [rad].
+    q, qd, qdd
+        Blade coordinates, rates and accelerations, (b, 6) [m, rad, /s, /s^2].
+    z, zd, zdd
+        All four body coordinates, rates and accelerations, (4,) [m, rad, ...];
+        suppressed ones must be zero.
+    guesses
+        Flexbeam solutions per blade to start from (the previous call's).
+
+    Returns
+    -------
+    Residual
+        Blade and body residuals; the motion satisfies the equations when both vanish.
+
+    Notes
+    -----
+    The same loads as :func:`rotating_frame_system` linearizes, at any state: the
+    flexbeam at its exact static equilibrium for each blade's tip pose.
+    """
+    from .flexbeam import solve_tip_pose
+    from .frames import rotation_from_angles
+
+    b = model.b
+    psi_k = psi + 2.0 * np.pi * np.arange(b) / b
+    Z = np.broadcast_to(z, (b, 4))
+    Zd = np.broadcast_to(zd, (b, 4))
+    Zdd = np.broadcast_to(zdd, (b, 4))
+    motion, hub, R, V = _hub_motion(model, psi_k, Z, Zd, Zdd)
+    R_blades = np.empty((b, 6))
+    Q = np.zeros(4)
+    sols = []
+    cfg = model.rotor.cfg
+    for k in range(b):
+        hub_k = HubMotion(*(np.asarray(f)[k : k + 1] for f in dataclasses.astuple(hub)))
+        loads = blade_loads(
+            model.blades[k],
+            q[k : k + 1],
+            qd[k : k + 1],
+            qdd[k : k + 1],
+            eq.control_input,
+            eq.inflow_ratio,
+            hub_k,
+        )
+        fb = solve_tip_pose(
+            model.rotor.flexbeam,
+            q[k, :3],
+            rotation_from_angles(*q[k, 3:]),
+            guess=None if guesses is None else guesses[k],
+            steps=cfg.solver.flexbeam_steps,
+            tol=1e-13,
+            max_iter=cfg.solver.max_iterations,
+        )
+        sols.append(fb)
+        L = np.concatenate([loads.force[0], loads.moment[0]])
+        T = np.eye(6)
+        T[3:, 3:] = angular_velocity_matrix(*q[k, 3:])
+        R_blades[k] = T.T @ (L - np.concatenate([fb.tip_force, fb.tip_moment]))
+        F = R[k] @ loads.external_force[0]
+        M = R[k] @ (loads.external_moment[0] + cross(loads.pose.tip[0], loads.external_force[0]))
+        Q += V[k].T @ F + motion.W[k].T @ M
+    body_motion_0 = body_motion(model.body, z[None], zd[None], zdd[None])
+    Q += body_loads(model.body, body_motion_0, z[None], zd[None])[0]
+    Q += body_motion_0.W[0].T @ np.array([0.0, 0.0, -_steady_torque(model, eq)])
+    return Residual(blades=R_blades, body=Q, flexbeams=tuple(sols))
+
+
+def _steady_torque(model: RotorBodyModel, eq: Equilibrium) -> float:
+    """Return the steady rotor torque on the body about the shaft, b blades [N m]."""
+    z0 = np.zeros((1, 4))
+    _, hub, _, _ = _hub_motion(model, np.zeros(1), z0, z0, z0)
+    z6 = np.zeros((1, 6))
+    loads = blade_loads(model.rotor, eq.q[None], z6, z6, eq.control_input, eq.inflow_ratio, hub)
+    moment = loads.external_moment + cross(loads.pose.tip, loads.external_force)
+    return model.b * float(moment[0, 2])
+
+
+def _blade_rows(
+    model: RotorBodyModel, k: int, eq: Equilibrium, psi: float
+) -> tuple[Array, Array, Array]:
+    """Complex-step derivatives of blade ``k``'s loads and of its work on the body.
+
+    Returns ``dL`` (6, 18 + 12) of the blade-side loads, ``dQ`` (4, 18 + 12) of the
+    body generalized force, and the blade's ``T`` matrix. Columns: q, qd, qdd of the
+    blade (6 each), then z, zd, zdd of the body (4 each).
+    """
+    rotor = model.blades[k]
+    n = 30
+    E6 = 1j * _H * np.eye(6)
+    E4 = 1j * _H * np.eye(4)
+    q = np.broadcast_to(eq.q, (n, 6)).astype(complex)
+    qd = np.zeros((n, 6), complex)
+    qdd = np.zeros((n, 6), complex)
+    z = np.zeros((n, 4), complex)
+    zd = np.zeros((n, 4), complex)
+    zdd = np.zeros((n, 4), complex)
+    q[0:6] += E6
+    qd[6:12] += E6
+    qdd[12:18] += E6
+    z[18:22] += E4
+    zd[22:26] += E4
+    zdd[26:30] += E4
+    psi_k = np.full(n, psi + 2.0 * np.pi * k / model.b)
+    motion, hub, R, V = _hub_motion(model, psi_k, z, zd, zdd)
+    loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio, hub)
+    dL = np.concatenate([loads.force, loads.moment], axis=1).imag.T / _H
+    # Work of the external blade loads on a body motion with the blade held.
+    F = (R @ loads.external_force[:, :, None])[:, :, 0]
+    M_hub = loads.external_moment + cross(loads.pose.tip, loads.external_force)
+    M = (R @ M_hub[:, :, None])[:, :, 0]
+    Q = np.einsum("nij,ni->nj", V, F) + np.einsum("nij,ni->nj", motion.W, M)
+    dQ = Q.imag.T / _H
+    T = np.eye(6)
+    T[3:, 3:] = angular_velocity_matrix(*eq.q[ROTATION])
+    return dL, dQ, T
+
+
+def _anti_torque_derivative(model: RotorBodyModel, eq: Equilibrium) -> Array:
+    """Return the derivative (4, 12) of the anti-torque's work on the body motion."""
+    torque = _steady_torque(model, eq)
+    E4 = 1j * _H * np.eye(4)
+    Z = np.zeros((12, 4), complex)
+    z = Z.copy()
+    z[0:4] += E4
+    motion = body_motion(model.body, z, Z, Z)
+    M = np.broadcast_to(np.array([0.0, 0.0, -torque]), (12, 3))
+    Q = np.einsum("nij,ni->nj", motion.W, M)
+    out: Array = Q.imag.T / _H
+    return out
+
+
+def _body_derivative(model: RotorBodyModel) -> Array:
+    """Return the derivative (4, 12) of the body's own generalized forces."""
+    E4 = 1j * _H * np.eye(4)
+    z = np.zeros((12, 4), complex)
+    zd = z.copy()
+    zdd = z.copy()
+    z[0:4] += E4
+    zd[4:8] += E4
+    zdd[8:12] += E4
+    motion = body_motion(model.body, z, zd, zdd)
+    out: Array = body_loads(model.body, motion, z, zd).imag.T / _H
+    return out
+
+
+def rotating_frame_system(
+    model: RotorBodyModel, eq: Equilibrium, psi: float
+) -> tuple[Array, Array, Array]:
+    """Return the exact rotating-frame ``M, C, K`` of the rotor-body system at azimuth ``psi``.
+
+    Parameters
+    ----------
+    model
+        The rotor-body model.
+    eq
+        The hover equilibrium of the blades (body at rest).
+    psi
+        Azimuth of blade 1 [rad].
+
+    Returns
+    -------
+    M, C, K
+        Square matrices of size ``6 b + n_body``, coordinates :attr:`RotorBodyModel.dofs`.
+    """
+    b, nq = model.b, 6
+    n_all = nq * b + 4
+    M = np.zeros((n_all, n_all))
+    C = np.zeros_like(M)
+    K = np.zeros_like(M)
+    body = slice(nq * b, n_all)
+    for k in range(b):
+        dL, dQ, T = _blade_rows(model, k, eq, psi)
+        rows = slice(nq * k, nq * (k + 1))
+        K[rows, rows] = T.T @ (eq.tip_stiffness @ T - dL[:, 0:6])
+        C[rows, rows] = -T.T @ dL[:, 6:12]
+        M[rows, rows] = -T.T @ dL[:, 12:18]
+        K[rows, body] = -T.T @ dL[:, 18:22]
+        C[rows, body] = -T.T @ dL[:, 22:26]
+        M[rows, body] = -T.T @ dL[:, 26:30]
+        K[body, rows] = -dQ[:, 0:6]
+        C[body, rows] = -dQ[:, 6:12]
+        M[body, rows] = -dQ[:, 12:18]
+        K[body, body] -= dQ[:, 18:22]
+        C[body, body] -= dQ[:, 22:26]
+        M[body, body] -= dQ[:, 26:30]
+    dB = _body_derivative(model) + _anti_torque_derivative(model, eq)
+    K[body, body] -= dB[:, 0:4]
+    C[body, body] -= dB[:, 4:8]
+    M[body, body] -= dB[:, 8:12]
+    keep = np.r_[np.arange(nq * b), nq * b + model.body.active]
+    ix = np.ix_(keep, keep)
+    return M[ix], C[ix], K[ix]
+
+
+def _rotating_fourier(
+    model: RotorBodyModel, eq: Equilibrium
+) -> Callable[[float], tuple[Array, Array, Array]]:
+    """Return ``psi -> (M, C, K)`` rebuilt from ``_N_AZIMUTH`` samples (harmonics <= 2)."""
+    psis = 2.0 * np.pi * np.arange(_N_AZIMUTH) / _N_AZIMUTH
+    samples = np.array([np.stack(rotating_frame_system(model, eq, p)) for p in psis])
+    coef = np.fft.rfft(samples, axis=0) / _N_AZIMUTH
+    harmonics = np.arange(coef.shape[0])
+
+    def system(psi: float) -> tuple[Array, Array, Array]:
+        w = np.where((harmonics == 0) | (harmonics == _N_AZIMUTH // 2), 1.0, 2.0)
+        phase = w * np.exp(1j * harmonics * psi)
+        out = np.einsum("h,hmij->mij", phase, coef).real
+        return out[0], out[1], out[2]
+
+    return system
+
+
+def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem, float]:
+    """Return the multiblade (fixed-frame) system of identical blades, and its azimuth check.
+
+    Parameters
+    ----------
+    model
+        The rotor-body model, all blades identical.
+    eq
+        The hover equilibrium.
+
+    Returns
+    -------
+    LinearSystem, float
+        Constant-coefficient ``M, C, K`` in multiblade and body coordinates, and the
+        maximum relative variation of the fixed-frame matrices over seven azimuths
+        (round-off for identical blades in hover).
+    """
+    Omega = model.rotor.blade.rotor_speed
+    nb = len(model.body.dofs)
+
+    def rotating(psi: float) -> tuple[Array, Array, Array]:
+        return rotating_frame_system(model, eq, psi)
+
+    variation = azimuth_variation(rotating, Omega, len(BLADE_DOFS), nb)
+    M, C, K = to_fixed_frame(*rotating(0.0), 0.0, Omega, len(BLADE_DOFS), nb)
+    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs
+    system = LinearSystem(M=M, C=C, K=K, dofs=dofs, frame="fixed", rotor_speed=Omega)
+    return system, variation
+
+
+def _weights(model: RotorBodyModel, M_rot: Array, dofs: tuple[str, ...]) -> Array:
+    """Participation weights in multiblade and body coordinates.
+
+    Blade coordinates compare nondimensional amplitudes (translations over the
+    flexbeam length, angles in radians), times the blade inertia I_beta so that they
+    weigh like kinetic energy against the body; each multiblade coordinate also carries
+    its share of the b blades (b for collective and differential, b/2 per cyclic).
+    Body coordinates take their diagonal kinetic-energy weight.
+    """
+    blade = model.rotor.blade
+    I_ref = float(blade.inertia[1, 1])
+    length = model.rotor.flexbeam.length
+    w = np.empty(len(dofs))
+    nq = len(BLADE_DOFS)
+    nblade = nq * model.b
+    for i, name in enumerate(dofs[:nblade]):
+        base = I_ref / length**2 if i % nq < 3 else I_ref
+        share = model.b if name.endswith(("_0", "_d")) else model.b / 2.0
+        w[i] = base * share
+    w[nblade:] = np.diag(M_rot)[nblade:]
+    return w
+
+
+def _block_indices(dofs: tuple[str, ...], n_body: int) -> list[Array]:
+    """Index sets of the uncoupled blocks: collective, cyclic 1 + body, cyclic m, differential."""
+    nq = len(BLADE_DOFS)
+    n_blade = len(dofs) - n_body
+    groups: dict[str, list[int]] = {}
+    for i, name in enumerate(dofs[:n_blade]):
+        block = name.rpartition("_")[2]
+        key = block if block in ("0", "d") else block[:-1]
+        groups.setdefault(key, []).append(i)
+    groups.setdefault("1", []).extend(range(n_blade, len(dofs)))
+    del nq
+    return [np.array(v, dtype=np.intp) for v in groups.values()]
+
+
+def _merge_modes(parts: list[tuple[Array, Modes]], dofs: tuple[str, ...], weights: Array) -> Modes:
+    """Return one :class:`Modes` from modes of disjoint coordinate blocks, sorted by omega."""
+    n = len(dofs)
+    eig = np.concatenate([m.eigenvalues for _, m in parts])
+    vec = np.zeros((n, eig.size), dtype=complex)
+    part = np.zeros((eig.size, n))
+    labels: list[str] = []
+    col = 0
+    for idx, m in parts:
+        k = len(m)
+        vec[idx, col : col + k] = m.vectors
+        part[col : col + k][:, idx] = m.participation
+        labels.extend(m.labels)
+        col += k
+    order = np.lexsort((-eig.real, eig.imag))
+    return Modes(
+        eigenvalues=eig[order],
+        vectors=vec[:, order],
+        participation=part[order],
+        dof_names=dofs,
+        weights=weights,
+        labels=tuple(labels[i] for i in order),
+        rotor_speed=parts[0][1].rotor_speed,
+    )
+
+
+def coupled_modes(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem, Modes, float]:
+    """Return the fixed-frame system and its labelled modes, for identical blades.
+
+    Parameters
+    ----------
+    model
+        The rotor-body model (identical blades).
+    eq
+        The hover equilibrium.
+
+    Returns
+    -------
+    LinearSystem, Modes, float
+        The constant-coefficient system, its modes (labels such as "regressing lag",
+        "collective flap", "body roll"), and the azimuth variation of the matrices.
+
+    Notes
+    -----
+    In hover with identical blades the fixed-frame matrices are block diagonal:
+    collective, cyclic 1 with the body ([H79]'s sixteen degrees of freedom), higher
+    cyclics and differential ([H79] "Linearized Perturbation Equations"). Each block
+    is solved on its own, which keeps degenerate blocks (collective and differential
+    share their frequencies) from mixing; the coupling between blocks is checked to
+    be round-off, otherwise the whole system is solved at once.
+    """
+    system, variation = fixed_frame_system(model, eq)
+    M_rot = rotating_frame_system(model, eq, 0.0)[0]
+    weights = _weights(model, M_rot, system.dofs)
+    blocks = _block_indices(system.dofs, len(model.body.dofs))
+    mask = np.zeros(system.M.shape, dtype=bool)
+    for idx in blocks:
+        mask[np.ix_(idx, idx)] = True
+    leak = max(
+        float(np.abs(X[~mask]).max(initial=0.0) / np.abs(X).max())
+        for X in (system.M, system.C, system.K)
+    )
+    if leak > 1e-9:
+        blocks = [np.arange(len(system.dofs))]
+    parts = []
+    for idx in blocks:
+        ix = np.ix_(idx, idx)
+        sub = second_order_modes(
+            system.M[ix],
+            system.C[ix],
+            system.K[ix],
+            tuple(system.dofs[i] for i in idx),
+            rotor_speed=system.rotor_speed,
+            weights=weights[idx],
+        )
+        parts.append((idx, sub))
+    modes = _merge_modes(parts, system.dofs, weights)
+    return system, fixed_frame_labels(modes, model.b), variation
+
+
+def floquet_analysis(model: RotorBodyModel, eq: Equilibrium) -> HillResult:
+    """Return the Floquet analysis of the periodic rotor-body system, for any blades.
+
+    Parameters
+    ----------
+    model
+        The rotor-body model (blades may differ).
+    eq
+        The hover equilibrium.
+
+    Returns
+    -------
+    HillResult
+        Floquet exponents by Hill's method in multiblade coordinates (the multiblade
+        transform as a periodic change of coordinates: it leaves the exponents of the
+        rotating-frame system unchanged), with the frequency of each mode's dominant
+        fixed-frame harmonic, labelled like :func:`coupled_modes`.
+
+    Notes
+    -----
+    The rotating-frame matrices are rebuilt exactly from eight azimuth samples
+    (harmonics <= 2) and transformed to the fixed frame, where their harmonics stay
+    below 2 + 2 (b - 1)/2, for :func:`bearingless.floquet.floquet_hill`.
+    ``tests/test_coupled.py`` checks the result against the transition-matrix Floquet
+    analysis of the rotating-frame system (no multiblade transform) by
+    :func:`bearingless.floquet.floquet_second_order`.
+    """
+    Omega = model.rotor.blade.rotor_speed
+    nb = len(model.body.dofs)
+    system_psi = _rotating_fourier(model, eq)
+
+    def fixed(psi: float) -> tuple[Array, Array, Array]:
+        M, C, K = system_psi(psi)
+        return to_fixed_frame(M, C, K, psi, Omega, len(BLADE_DOFS), nb)
+
+    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs
+    weights = _weights(model, system_psi(0.0)[0], dofs)
+    result = floquet_hill(fixed, Omega, dofs, weights=weights)
+    return dataclasses.replace(result, modes=fixed_frame_labels(result.modes, model.b))
+
+
+def fixed_frame_labels(modes: Modes, b: int) -> Modes:
+    """Return ``modes`` relabelled with rotorcraft names of fixed-frame modes.
+
+    Parameters
+    ----------
+    modes
+        Modes in multiblade coordinates (names like ``zeta_1c``) and body coordinates.
+    b
+        Number of blades.
+
+    Returns
+    -------
+    Modes
+        The same modes with labels: ``"collective lag"``, ``"differential flap"``,
+        ``"regressing lag"``, ``"progressing flap"`` (harmonic 1), ``"regressing lag
+        (2)"`` (harmonic 2, b >= 5), ``"body roll"``; repeated names get `` 2``, ...
+
+    Notes
+    -----
+    The dominant coordinate names the motion. For a cyclic pair the whirl index
+    (:func:`bearingless.multiblade.whirl_index`) of the pair's amplitudes and the
+    frequency decide: a progressive whirl faster than ``m Omega`` is the progressing
+    mode (``m Omega + omega_r``); anything else the regressing one (``m Omega - omega_r``,
+    whirling with the rotor when ``omega_r < m Omega``, against it when larger).
+    """
+    names = modes.dof_names
+    index = {name: i for i, name in enumerate(names)}
+    Omega = modes.rotor_speed or 0.0
+    raw = []
+    # Dominance by motion: a cyclic pair's cosine and sine shares count together.
+    group = [n if n in BODY_LABELS else n.rstrip("cs") if n[-1] in "cs" else n for n in names]
+    keys = sorted(set(group), key=group.index)
+    for j in range(len(modes)):
+        share = {key: 0.0 for key in keys}
+        for g, p in zip(group, modes.participation[j], strict=True):
+            share[g] += float(p)
+        top = max(keys, key=lambda key: share[key])
+        dom = next(n for n, g in zip(names, group, strict=True) if g == top)
+        if dom in BODY_LABELS:
+            raw.append(BODY_LABELS[dom])
+            continue
+        dof, _, block = dom.rpartition("_")
+        physical = BLADE_MODE_LABELS.get(dof, dof)
+        if block == "0":
+            raw.append(f"collective {physical}")
+        elif block == "d":
+            raw.append(f"differential {physical}")
+        else:
+            m = int(block[:-1])
+            v = modes.vectors[:, j]
+            whirl = float(whirl_index(v[index[f"{dof}_{m}c"]], v[index[f"{dof}_{m}s"]]))
+            omega = float(modes.omega[j])
+            kind = "progressing" if whirl > 0.0 and omega > m * Omega else "regressing"
+            raw.append(f"{kind} {physical}" + ("" if m == 1 else f" ({m})"))
+    counts: dict[str, int] = {}
+    labels = []
+    for name in raw:
+        counts[name] = counts.get(name, 0) + 1
+        labels.append(name if counts[name] == 1 else f"{name} {counts[name]}")
+    return dataclasses.replace(modes, labels=tuple(labels))
