@@ -624,9 +624,10 @@ class SweepResult:
         Parameters
         ----------
         label
-            A mode label (``"flap"``, ``"regressing lag"``): the track carrying it at
-            the most points. A base name (``"torsion"``) also matches numbered labels
-            (``"torsion 2"``) when no track carries it exactly.
+            A mode label (``"flap"``, ``"regressing lag"``): the track of that name
+            (its label at its first point, as tables and legends show it); else the
+            track carrying the label at the most points, or, failing that, a numbered
+            variant of it (``"torsion 2"`` for ``"torsion"``).
         dof
             A coordinate (``"zeta"``, matching ``zeta_1c`` ...): the track with the
             largest mean participation of it. Exactly one of ``label``, ``dof``.
@@ -651,6 +652,9 @@ class SweepResult:
         if dof is not None:
             shares = [float(np.nanmean(t.share(dof))) for t in candidates]
             return candidates[int(np.argmax(shares))]
+        named = [t for t in candidates if t.label == label]
+        if named:  # the track's own name, as tables and legends show it
+            return named[0]
         for exact in (True, False):
             scores = [
                 sum(
