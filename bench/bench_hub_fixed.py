@@ -42,10 +42,11 @@ def main(presets: list[str]) -> None:
         theta = cfg.analysis.pitch
         eq0, _ = point(rotor, ("pitch", theta))  # JIT warm-up and the neighbour
         eq1, _ = point(rotor, ("pitch", theta + 0.005), eq0)
-        cold = median_ms(lambda: point(rotor, ("pitch", theta)))
-        warm = median_ms(lambda: point(rotor, ("pitch", theta + 0.005), eq0))
+        cold = median_ms(lambda r=rotor, t=theta: point(r, ("pitch", t)))
+        warm = median_ms(lambda r=rotor, t=theta, g=eq0: point(r, ("pitch", t + 0.005), g))
         print(f"{name:<22} {cold:>10.2f} {warm:>10.2f} {eq0.iterations:>12}/{eq1.iterations}")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:] or ["nominal", "case-II", "case-III-L", "case-III-T", "case-IV-L", "case-IV-T"])
+    default = ["nominal", "case-II", "case-III-L", "case-III-T", "case-IV-L", "case-IV-T"]
+    main(sys.argv[1:] or default)

@@ -22,7 +22,6 @@ import dataclasses
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
-from oracles_coleman import hammond_rotor, isotropic_eigenvalues, isotropic_rotor
 
 from bearingless.analysis import analyze
 from bearingless.blade import BLADE_DOFS
@@ -36,6 +35,7 @@ from bearingless.coupled import (
 from bearingless.equilibrium import solve_equilibrium
 from bearingless.floquet import floquet_second_order
 from bearingless.multiblade import azimuth_variation, fixed_frame_observer, multiblade_names
+from oracles_coleman import hammond_rotor, isotropic_eigenvalues, isotropic_rotor
 
 I_THETA = 1.0  # blade pitch inertia of the hinge-limit blade [kg m^2]; lag I = I_beta + I_theta
 K_ZETA = 100.0  # EI_lag / l [N m/rad]: small against e S Omega^2 (~1e5), in the oracle too
@@ -120,7 +120,8 @@ def test_undamped_coleman_instability_range() -> None:
     )
     grid = np.linspace(5.0, 60.0, 221)
     unstable = np.array([_oracle_min_sigma(rotor, w) < -1e-9 for w in grid])
-    assert unstable.any() and not unstable.all()
+    assert unstable.any()
+    assert not unstable.all()
     idx = np.flatnonzero(unstable)
     lo, hi = grid[idx[0]], grid[idx[-1]]
     from scipy.optimize import brentq
@@ -160,8 +161,9 @@ def test_hammond_band_edges_against_oracle_floquet() -> None:
     method on the full model in the hinge limit) must be stable 0.1 rad/s outside each
     edge and unstable 0.1 rad/s inside.
     """
-    from oracles_coleman import rotating_system
     from scipy.optimize import brentq
+
+    from oracles_coleman import rotating_system
 
     rotor, _ = _hammond_cfg(25.0)
     rotor = dataclasses.replace(rotor, lag_spring=K_ZETA).with_inoperative_damper(1)
@@ -257,8 +259,11 @@ def test_hill_equals_transition_matrix_floquet_for_a_failed_damper() -> None:
 
 
 def test_body_fixed_reproduces_hub_fixed_shifted_by_omega() -> None:
-    """No body motion: collective and differential modes are the rotating-frame ones,
-    cyclic modes are shifted by +-Omega (Johnson, Helicopter Theory, sec. 8.4)."""
+    """No body motion: every rotating-frame mode reappears, shifted by 0 and +-Omega.
+
+    Collective and differential modes keep the rotating-frame frequency, cyclic ones
+    move by +-Omega (Johnson, Helicopter Theory, sec. 8.4).
+    """
     base = ["fuselage.degrees_of_freedom=[]", "analysis.thrust=15000.0"]
     coupled = analyze(load_config("air-resonance-IIA", base))
     rotor = RotorBodyModel.from_config(load_config("air-resonance-IIA", base))
@@ -277,8 +282,10 @@ def test_body_fixed_reproduces_hub_fixed_shifted_by_omega() -> None:
 
 
 def test_azimuth_independence_is_verified_not_assumed() -> None:
-    """Identical blades: fixed-frame matrices constant to round-off; a failed damper
-    leaves a periodic part the check sees."""
+    """Identical blades: fixed-frame matrices constant to round-off.
+
+    A failed damper leaves a periodic part that the check sees.
+    """
     cfg = load_config("ground-resonance-IIB", ["lag_damper.damping=3000"])
     model = RotorBodyModel.from_config(cfg)
     eq = solve_equilibrium(model.rotor, trim_target(cfg))
@@ -304,7 +311,7 @@ def test_linearization_matches_central_difference_of_equations_of_motion() -> No
     model = RotorBodyModel.from_config(cfg)
     eq = solve_equilibrium(model.rotor, trim_target(cfg))
     b, psi = model.b, 0.4
-    M, C, K = rotating_frame_system(model, eq, psi)
+    _, C, K = rotating_frame_system(model, eq, psi)
     q0 = np.tile(eq.q, (b, 1))
     z6, z4 = np.zeros((b, 6)), np.zeros(4)
     n = 6 * b + 4
