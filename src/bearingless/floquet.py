@@ -71,7 +71,6 @@ __all__ = [
     "floquet_second_order",
     "monodromy",
     "transition_samples",
-    "transition_samples_magnus",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -241,95 +240,6 @@ def transition_samples(
     return TransitionSamples(times=times, matrices=np.ascontiguousarray(mats), evaluations=calls)
 
 
-def transition_samples_magnus(
-    A: StateMatrix,
-    period: float,
-    n_samples: int = MIN_SAMPLES,
-    *,
-    rtol: float = 1e-9,
-    max_substeps: int = 512,
-) -> TransitionSamples:
-    r"""Sample the transition matrix by the fourth-order Magnus integrator.
-
-    Parameters
-    ----------
-    A
-        ``t -> A(t)``, real ``N x N`` [1/s], periodic with ``period``.
-    period
-        ``T`` [s].
-    n_samples
-        Number of equal intervals of the samples [-].
-    rtol
-        Accepted change of the monodromy matrix, relative to its largest entry, when
-        the substeps are doubled [-].
-    max_substeps
-        Largest number of Magnus steps per sample interval [-].
-
-    Returns
-    -------
-    TransitionSamples
-        ``Phi(t_j)``, ``t_j = j T / n_samples``, ``j = 0 .. n_samples``.
-
-    Raises
-    ------
-    ConvergenceError
-        If doubling the substeps up to ``max_substeps`` does not meet ``rtol``.
-
-    Notes
-    -----
-    Each step of length ``h`` (Blanes, Casas, Oteo & Ros, "The Magnus expansion and some
-    of its applications", Physics Reports 470, 2009, eq. (253)) is
-
-    .. math:: \Phi(t + h) = \exp\Bigl(	frac{h}{2}(A_1 + A_2)
-              + 	frac{\sqrt3}{12} h^2 [A_2, A_1]\Bigr)\,\Phi(t),
-
-    with ``A_1, A_2`` at the Gauss points ``t + (1/2 -+ sqrt(3)/6) h``. The matrix
-    exponential is exact for the constant part of ``A``, so stiff modes whose dynamics
-    barely vary with azimuth (the flexbeam translations of a rotor, hundreds of cycles
-    per revolution) do not limit the step as they limit an explicit Runge-Kutta
-    method; the error is set by the periodic part. The substeps per sample start at 2
-    and double until the monodromy changes by less than ``rtol``.
-    """
-    T = _check_period(period)
-    N = _eval_A(A, 0.0).shape[0]
-    c1, c2 = 0.5 - np.sqrt(3.0) / 6.0, 0.5 + np.sqrt(3.0) / 6.0
-    calls = 0
-
-    def run(substeps: int) -> FloatArray:
-        nonlocal calls
-        h = T / (n_samples * substeps)
-        out = np.empty((n_samples + 1, N, N))
-        Phi = np.eye(N)
-        out[0] = Phi
-        for j in range(n_samples):
-            for i in range(substeps):
-                t0 = (j * substeps + i) * h
-                A1 = _eval_A(A, t0 + c1 * h, N)
-                A2 = _eval_A(A, t0 + c2 * h, N)
-                calls += 2
-                Om = 0.5 * h * (A1 + A2) + (np.sqrt(3.0) / 12.0) * h * h * (A2 @ A1 - A1 @ A2)
-                Phi = scipy.linalg.expm(Om) @ Phi
-            out[j + 1] = Phi
-        return out
-
-    substeps = 2
-    coarse = run(substeps)
-    while True:
-        substeps *= 2
-        fine = run(substeps)
-        change = float(np.abs(fine[-1] - coarse[-1]).max() / np.abs(fine[-1]).max())
-        if change < rtol:
-            return TransitionSamples(
-                times=np.linspace(0.0, T, n_samples + 1), matrices=fine, evaluations=calls
-            )
-        if substeps >= max_substeps:
-            raise ConvergenceError(
-                f"Magnus transition matrix over T = {T} s: change {change:.1e} > {rtol:.0e} "
-                f"with {substeps} substeps per sample ({calls} evaluations of A)"
-            )
-        coarse = fine
-
-
 def monodromy(
     A: StateMatrix, period: float, *, rtol: float = RTOL, atol: float = ATOL
 ) -> FloatArray:
@@ -372,7 +282,6 @@ def floquet_first_order(
     rotor_speed: float | None = None,
     n_samples: int | None = None,
     rtol: float = RTOL,
-    method: str = "dop853",
 ) -> FloquetResult:
     """Return the Floquet modes of ``x' = A(t) x``.
 
@@ -401,10 +310,6 @@ def floquet_first_order(
         per cycle of the fastest eigenvalue of ``A(t)``.
     rtol
         Relative tolerance of the transition matrix [-].
-    method
-        ``"dop853"`` (:func:`transition_samples`) or ``"magnus"``
-        (:func:`transition_samples_magnus`, for systems with stiff, nearly
-        constant-coefficient modes).
 
     Returns
     -------
@@ -430,12 +335,7 @@ def floquet_first_order(
     n_s = _default_samples(A, T, N) if n_samples is None else int(n_samples)
     if n_s < 4:
         raise BearinglessError(f"n_samples = {n_samples}: must be >= 4")
-    if method == "dop853":
-        samples = transition_samples(A, T, n_s, rtol=rtol)
-    elif method == "magnus":
-        samples = transition_samples_magnus(A, T, n_s, rtol=rtol)
-    else:
-        raise BearinglessError(f"method = {method!r}: expected 'dop853' or 'magnus'")
+    samples = transition_samples(A, T, n_s, rtol=rtol)
     Phi_T = samples.matrices[-1]
     lam, V = np.linalg.eig(Phi_T)
     rep = np.flatnonzero(lam.imag >= 0.0)
@@ -508,7 +408,6 @@ def floquet_second_order(
     rotor_speed: float | None = None,
     n_samples: int | None = None,
     rtol: float = RTOL,
-    method: str = "dop853",
 ) -> FloquetResult:
     r"""Return the Floquet modes of ``M(t) q'' + C(t) q' + K(t) q = 0``.
 
@@ -535,8 +434,6 @@ def floquet_second_order(
         Samples per period, see :func:`floquet_first_order`.
     rtol
         Relative tolerance of the transition matrix [-].
-    method
-        Integrator of the transition matrix, see :func:`floquet_first_order`.
 
     Returns
     -------
@@ -588,7 +485,6 @@ def floquet_second_order(
         rotor_speed=rotor_speed,
         n_samples=n_samples,
         rtol=rtol,
-        method=method,
     )
 
 
