@@ -8,10 +8,9 @@ the paper's range; Figs. 13-17 sweep the rotor speed :math:`\bar\Omega` with the
 free (subcases A, air resonance, and B, ground resonance).
 
 Every curve is one tracked mode (:class:`bearingless.sweep.Track`), never a pointwise
-pick: on a hub-fixed (rotating-frame) sweep the lag mode is the track with the largest
-lag participation, the torsion mode the one with the largest torsion participation
-(the labels of single points can change where the modes couple); on a coupled sweep
-the mode is named by its label (``"regressing lag"``: :math:`\Omega - \omega_\zeta`).
+pick: the mode is chosen by its content at the first point of the sweep and followed
+from there (:func:`select_mode`); on a coupled sweep the lag modes are the regressing
+(:math:`\Omega - \omega_\zeta`) and progressing (:math:`\Omega + \omega_\zeta`) ones.
 
 What "ours shows" is generated from the numbers (:meth:`FigureData.ours`), never
 written by hand. The figures are written by :func:`write_figures` (``bearingless
@@ -422,36 +421,49 @@ def select_mode(result: SweepResult, mode: str) -> Track:
     Track
         The mode's track.
 
+    Raises
+    ------
+    BearinglessError
+        If no track starts with the sweep or none is of the requested whirl.
+
     Notes
     -----
     A label names a mode by its dominant coordinate at one point, and where modes
     couple (the lag mode gains torsion with pitch, the regressing lag mode coalesces
-    with a body mode) it changes along the track. So a mode is chosen by content:
+    with a body mode) it changes along the track. So a mode is chosen by its content
+    where the sweep starts (:math:`	heta_{0.75} = 0`, :math:`ar\Omega = 0.5`), and
+    followed from there by the tracking:
 
-    * rotating frame: the track with the largest mean participation of the coordinate
+    * rotating frame: the track with the largest participation of the coordinate
       (``zeta`` for lag, ``theta`` for torsion, ``beta`` for flap);
-    * fixed frame, ``"<whirl> <motion>"``: among the tracks whose cyclic labels
-      (``regressing ...``, ``progressing ...``; body and collective labels are neutral)
-      are mostly of that whirl, the one with the largest mean participation of the
-      first cyclic coordinates of the motion (``zeta_1c + zeta_1s``).
+    * fixed frame, ``"<whirl> <motion>"``: among the tracks labelled ``"<whirl> ..."``
+      there, the one with the largest participation of the first cyclic coordinates
+      of the motion (``zeta_1c + zeta_1s``).
+
+    The choice depends on the first point only, so a sweep with a finer step (the
+    same first point) chooses the same mode.
     """
-    if result.frame == "rotating" and mode in _BY_CONTENT:
-        return result.track(dof=_BY_CONTENT[mode])
     whirl, _, motion = mode.partition(" ")
-    if result.frame != "fixed" or whirl not in _WHIRLS or motion not in _BY_CONTENT:
+    if result.frame == "rotating" and mode in _BY_CONTENT:
+        names: tuple[str, ...] = (_BY_CONTENT[mode],)
+        whirl = ""
+    elif result.frame == "fixed" and whirl in _WHIRLS and motion in _BY_CONTENT:
+        dof = _BY_CONTENT[motion]
+        names = (f"{dof}_1c", f"{dof}_1s")
+    else:
         return result.track(mode)
-    dof = _BY_CONTENT[motion]
     best, best_share = None, -1.0
     for t in result.tracks:
-        cyclic = [x.split(" ", 1)[0] for x in t.labels if x.split(" ", 1)[0] in _WHIRLS]
-        if not cyclic or 2 * cyclic.count(whirl) <= len(cyclic):
+        if t.line != 0 or not t.present[0]:
             continue
-        cols = [i for i, n in enumerate(t.dof_names) if n in (f"{dof}_1c", f"{dof}_1s")]
-        share = float(np.nanmean(t.participation[:, cols].sum(axis=1)))
+        if whirl and not t.labels[0].startswith(f"{whirl} "):
+            continue
+        cols = [i for i, n in enumerate(t.dof_names) if n in names]
+        share = float(t.participation[0, cols].sum())
         if share > best_share:
             best, best_share = t, share
     if best is None:
-        raise BearinglessError(f"mode {mode!r}: no track is mostly {whirl}")
+        raise BearinglessError(f"mode {mode!r}: no {whirl or 'such'} mode at the first point")
     return best
 
 
