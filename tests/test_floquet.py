@@ -338,3 +338,55 @@ def test_bad_arguments_are_named(kwargs: dict[str, object], match: str) -> None:
             dof_names=["x"],
             **args,  # type: ignore[arg-type]
         )
+
+
+# --- Hill's method ------------------------------------------------------------------
+
+
+def _fixed_frame_oracle(rotor: ColemanRotor, Omega: float):
+    """psi -> fixed-frame (M, C, K) of the Coleman rotor (periodic for dissimilar blades)."""
+    from bearingless.multiblade import to_fixed_frame
+
+    def system(psi: float):
+        return to_fixed_frame(*rotating_matrices(rotor, psi, Omega), psi, Omega, 1, 2)
+
+    return system
+
+
+@pytest.mark.parametrize("Omega", [18.0, 25.0, 36.0], ids=lambda w: f"Omega={w:g}")
+def test_hill_matches_transition_matrix_with_a_failed_damper(Omega: float) -> None:
+    """Hill's method against the rotating-frame transition matrix (DOP853, rtol 1e-11).
+
+    Hammond's rotor with the lag damper of blade 1 removed (periodic in every frame).
+    Two independent Floquet methods: exponents (frequency by dominant fixed-frame
+    harmonic in both) to 1e-7 of the largest |s| (Hill converges to 1e-8 relative).
+    """
+    from bearingless.floquet import floquet_hill
+
+    rotor = hammond_rotor().with_inoperative_damper(1)
+    names = (*multiblade_names(["zeta"], 4), "x", "y")
+    weights = fixed_frame_weights(rotating_matrices(rotor, 0.0, Omega)[0], 0.0, 1, 2)
+    hill = floquet_hill(_fixed_frame_oracle(rotor, Omega), Omega, names, weights=weights)
+    tm = floquet_second_order(
+        lambda t: rotating_matrices(rotor, Omega * t, Omega),
+        2 * np.pi / Omega,
+        names,
+        observe=fixed_frame_observer(4, 1, 2, Omega),
+        weights=weights,
+    )
+    scale = float(np.abs(tm.exponents).max())
+    assert hill.exponents.size == tm.exponents.size
+    for s in tm.exponents:
+        assert np.min(np.abs(hill.exponents - s)) < 1e-7 * scale, s
+
+
+def test_hill_on_a_constant_system_is_the_eigen_analysis() -> None:
+    """A psi-independent system: Hill's exponents are the eigenvalues (any H)."""
+    from bearingless.floquet import floquet_hill
+
+    M = np.diag([2.0, 1.0])
+    C = np.array([[0.3, 0.5], [-0.5, 0.1]])
+    K = np.array([[8.0, 1.0], [1.0, 3.0]])
+    hill = floquet_hill(lambda psi: (M, C, K), 1.7, ["a", "b"], weights=[1.0, 1.0])
+    ref = second_order_modes(M, C, K, ["a", "b"]).eigenvalues
+    assert_allclose(np.sort_complex(hill.exponents), np.sort_complex(ref), rtol=1e-12)
