@@ -344,7 +344,7 @@ def test_bad_arguments_are_named(kwargs: dict[str, object], match: str) -> None:
 
 
 def _fixed_frame_oracle(rotor: ColemanRotor, Omega: float):
-    """psi -> fixed-frame (M, C, K) of the Coleman rotor (periodic for dissimilar blades)."""
+    """Psi -> fixed-frame (M, C, K) of the Coleman rotor (periodic for dissimilar blades)."""
     from bearingless.multiblade import to_fixed_frame
 
     def system(psi: float):
