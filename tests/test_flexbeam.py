@@ -13,6 +13,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 import oracles
@@ -371,12 +373,12 @@ def test_solve_tip_pose_warm_start_from_a_neighbouring_pose() -> None:
     assert_allclose(warm.tip_force, cold.tip_force, atol=1e-8)
 
 
-@pytest.mark.parametrize("b", [1.0, 2.0], ids=["b=1", "b=2"])
+@pytest.mark.parametrize("b", [1.0, 2.0, 3.0], ids=["b=1", "b=2", "b=3"])
 def test_cold_pose_of_a_nearly_inextensible_beam(b: float) -> None:
-    # the tip pose of a circular arc: the linear predictor reads the arc's geometric
-    # shortening as axial strain (EA = 1e12: a force of ~1e10 N), so the first Newton
-    # fails and the solver restarts from a dead-load equilibrium near the pose; the
-    # loads must be the end couple M = EI b / l about -n2 and no force (closed form)
+    # the tip pose of a circular arc (EA l^2/EI = 1e12): a linear predictor reads the
+    # arc's geometric shortening as axial strain (~1e10 N) and Newton from it diverges
+    # or finds another branch; the walk on the loads from the unloaded beam must return
+    # the end couple M = EI b / l about -n2 and no force (closed form)
     props = unit_beam(EI_flap=1.0, EI_lag=4.0, GJ=1.0)
     x, z = oracles.circular_arc_tip(b)
     sol = solve_tip_pose(props, [x - 1.0, 0.0, z], rot2(-b))
@@ -430,6 +432,9 @@ def test_linear_spring_pose_dependent_consistency() -> None:
     dead = solve_tip_loads(PROPS_3D, sol.tip_force, sol.tip_moment)
     assert_allclose(dead.tip_displacement, sol.tip_displacement, atol=1e-9)
     assert_allclose(dead.tip_rotation, sol.tip_rotation, atol=1e-9)
+    held = solve_tip_pose(PROPS_3D, sol.tip_displacement, sol.tip_rotation, guess=sol)
+    assert_allclose(held.tip_force, sol.tip_force, atol=1e-8)
+    assert_allclose(held.tip_moment, sol.tip_moment, atol=1e-8)
 
 
 # --------------------------------------------------------------------------- discretization
@@ -645,3 +650,35 @@ def test_pose_dependent_spring_under_high_tension() -> None:
     dead = solve_tip_loads(props, sol.tip_force, sol.tip_moment)
     assert_allclose(dead.tip_displacement, sol.tip_displacement, atol=1e-9)
     assert scaled_error(tip_stiffness(sol), tip_stiffness(dead)) < 1e-7
+
+
+# --------------------------------------------------------------------------- properties
+
+_force = st.floats(-1.5, 1.5, allow_nan=False)
+#: |M1| l / GJ <= 1.2 rad: a pose fixes C, not the number of turns taken to reach it, so
+#: a cold pose solve needs rotations well below pi to have a unique natural branch
+_moment = st.floats(-0.6, 0.6, allow_nan=False)
+
+
+@settings(max_examples=25)
+@given(
+    st.tuples(_force, _force, _force, _moment, _moment, _moment),
+    st.tuples(st.floats(-0.3, 0.3), st.floats(-0.3, 0.3), st.floats(-0.5, 0.5)),
+)
+def test_random_loads_round_trip_and_tangent_structure(
+    loads: tuple[float, ...], angles: tuple[float, float, float]
+) -> None:
+    props = FlexbeamProperties.uniform(1.0, 1e3, 1.0, 3.0, 0.5, *angles)
+    F, M = np.array(loads[0:3]), np.array(loads[3:6])
+    sol = solve_tip_loads(props, F, M)
+    K = tip_stiffness(sol)
+    # K - K^T = -[M]x in the rotation block (docs/theory.md), to round-off
+    antisym = np.zeros((6, 6))
+    antisym[3:6, 3:6] = -skew(M)
+    assert_allclose(K - K.T, antisym, atol=1e-9)
+    # displacement control, from a cold start, inverts load control: the pose is met to
+    # tol = 1e-10 (in l and rad), so the loads to 1e-10 times the stiffness (EA/l = 1e3)
+    pose = solve_tip_pose(props, sol.tip_displacement, sol.tip_rotation)
+    atol = 1e-9 * np.max(np.abs(K))
+    assert_allclose(pose.tip_force, F, atol=atol)
+    assert_allclose(pose.tip_moment, M, atol=atol)

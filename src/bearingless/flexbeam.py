@@ -239,7 +239,13 @@ def solve_tip_pose(
     -----
     Newton on :math:`(F, M_R)` (plus the interior shooting nodes) for the six residuals
     :math:`((r_{tip} - r^*)/l,\ \log(C_{hub,tip} C^{*T}))`: the paper's six tip
-    deflections of [H79] Eq. (3), in rotation-vector form.
+    deflections of [H79] Eq. (3), in rotation-vector form. Displacement control is not
+    unique: a pose can be held by several bent shapes, and ``C`` does not say how many
+    turns the beam took to reach it. With ``guess`` Newton starts from that shape (the
+    branch it is on); without one, a small pose (``|u|/l, |phi| <= 0.2``) starts from the
+    linear predictor, a larger one is reached by a walk on the tip loads from the
+    unloaded beam, each step a dead-load equilibrium, which selects the branch connected
+    to it (docs/theory.md).
     """
     check_guess(guess)
     g = grid(props, steps)
@@ -248,73 +254,96 @@ def solve_tip_pose(
     if C.shape != (3, 3) or not np.allclose(C.T @ C, np.eye(3), atol=1e-9):
         raise ValueError(f"rotation = {rotation!r}: expected a (3, 3) rotation matrix")
     where = f"tip pose u = {fmt(u)} m, phi = {fmt(log_rotation(C))} rad"
-    tip0 = g.length * g.C0[:, 0]
-    if guess is not None:
-        F, M = guess.tip_force, guess.tip_moment
-    else:
-        F, M = _pose_predictor(props, steps, u, C)
-    sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
-    sh.start(F, M, guess)
-    iters, res, status, K = sh.newton(_s.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
-    if status == _s.CONVERGED:
+    r_t, C_t = g.length * g.C0[:, 0] + u, C @ g.C0
+    iters = 0
+
+    def pose_newton(F: Array, M: Array, start: FlexbeamSolution | None) -> FlexbeamSolution | None:
+        nonlocal iters
+        sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
+        sh.start(F, M, start)
+        more, res, status, K = sh.newton(_s.POSE, M, r_t, C_t, tol, max_iter)
+        iters += more
+        if status != _s.CONVERGED:
+            return None
         return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)
-    logger.info("flexbeam: Newton failed at %s (residual %.1e); restarting", where, res)
-    # fallbacks start from a dead-load equilibrium near the pose, whose shape is
-    # consistent: no inconsistent interior state can drive the stiff axial direction
-    # astray (the predictor reads geometric shortening as axial strain). If the pose
-    # Newton fails from there too: Newton on the tip loads, each iterate a dead-load
-    # equilibrium, with the exact flexibility.
-    if guess is None:  # start bent but unstretched: the axial force is found below
-        F = F - (F @ g.C0[:, 0]) * g.C0[:, 0]
-    try:
-        sol = solve_tip_loads(props, F, M, guess=guess, steps=steps, tol=tol, max_iter=max_iter)
-    except ConvergenceError as exc:
-        raise ConvergenceError(
-            f"flexbeam equilibrium did not converge in {iters} iterations at {where} "
-            f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter}); the dead-load "
-            f"fallback failed too: {exc}"
-        ) from exc
-    total = iters + sol.iterations
-    # second try: the pose Newton again, now from that equilibrium (a consistent shape)
-    sh.start(sol.tip_force, sol.tip_moment, sol)
-    more, res, status, K = sh.newton(_s.POSE, M, tip0 + u, C @ g.C0, tol, max_iter)
-    total += more
-    if status == _s.CONVERGED:
-        return sh.solution(sh.yend[-1, 12:15].copy(), K, total, res, steps, where)
 
-    def mismatch(s: FlexbeamSolution) -> tuple[Array, float]:
+    size = max(float(np.max(np.abs(u))) / g.length, float(np.max(np.abs(log_rotation(C)))))
+    if guess is not None or size <= _DIRECT_POSE:
+        F, M = (guess.tip_force, guess.tip_moment) if guess else _pose_predictor(props, steps, u, C)
+        sol = pose_newton(F, M, guess)
+        if sol is not None:
+            return sol
+        logger.info("flexbeam: Newton failed at %s; walking on the tip loads", where)
+    # Walk on the tip loads from the unloaded beam (or the guess): every iterate is a
+    # dead-load equilibrium and each step, K (target - pose), is limited to a pose change
+    # of _POSE_STEP, so the walk stays on the branch connected to the start (displacement
+    # control is not unique). First the axial force is held and the axial position left
+    # free: along the beam the tip moves by the geometric shortening of the bending, which
+    # the stiffness of a straighter state reads as axial strain (a force of order EA for
+    # a nearly inextensible beam). Then the pose Newton finishes from the last
+    # equilibrium; if it fails, the walk goes on with all six components.
+    walk = guess or solve_tip_loads(props, np.zeros(3), np.zeros(3), steps=steps, tol=tol)
+    e1, e2, e3 = g.C0.T
+    Q = np.zeros((6, 5))  # load directions of the first walk: no axial force
+    Q[0:3, 0], Q[0:3, 1], Q[3:6, 2:5] = e2, e3, np.eye(3)
+
+    def mismatch(s: FlexbeamSolution, full: bool) -> tuple[Array, float]:
         e = np.r_[u - s.tip_displacement, log_rotation(C @ s.tip_rotation.T)]
-        return e, float(max(np.max(np.abs(e[0:3])) / g.length, np.max(np.abs(e[3:6]))))
+        d = e[0:3] if full else e[0:3] - (e[0:3] @ e1) * e1
+        return e, float(max(np.max(np.abs(d)) / g.length, np.max(np.abs(e[3:6]))))
 
-    e, res = mismatch(sol)
-    for _ in range(4 * max_iter):
-        if res <= tol:
-            break
-        d = tip_stiffness(sol) @ e  # Newton on the loads with the exact flexibility
-        for _ in range(11):  # backtrack a step that does not reduce the pose error
-            try:
-                trial = solve_tip_loads(
-                    props, sol.tip_force + d[0:3], sol.tip_moment + d[3:6], guess=sol,
-                    steps=steps, tol=tol, max_iter=max_iter,
-                )  # fmt: skip
-            except ConvergenceError:
-                d *= 0.5
-                continue
-            total += trial.iterations
-            e_new, res_new = mismatch(trial)
-            if res_new < res:
-                sol, e, res = trial, e_new, res_new
+    def step(s: FlexbeamSolution, e: Array, scale: float, full: bool) -> Array:
+        if full:
+            return tip_stiffness(s) @ (e * scale)
+        flex = np.linalg.inv(tip_stiffness(s))
+        return Q @ np.linalg.solve(Q.T @ flex @ Q, Q.T @ (e * scale))
+
+    for full in (False, True):
+        e, res = mismatch(walk, full)
+        for _ in range(4 * max_iter):
+            if res <= (tol if full else _POSE_STEP):
                 break
-            d *= 0.5
-        else:
-            break
+            d = step(walk, e, min(1.0, _POSE_STEP / res), full)
+            for _ in range(11):  # backtrack a step that does not reduce the pose error
+                try:
+                    trial = solve_tip_loads(
+                        props, walk.tip_force + d[0:3], walk.tip_moment + d[3:6], guess=walk,
+                        steps=steps, tol=tol, max_iter=max_iter,
+                    )  # fmt: skip
+                except ConvergenceError:
+                    d *= 0.5
+                    continue
+                iters += trial.iterations
+                e_new, res_new = mismatch(trial, full)
+                if res_new < res:
+                    walk, e, res = trial, e_new, res_new
+                    break
+                d *= 0.5
+            else:
+                break
+            if full and res <= _POSE_STEP:
+                sol = pose_newton(walk.tip_force, walk.tip_moment, walk)
+                if sol is not None:
+                    return sol
+        if not full:
+            sol = pose_newton(walk.tip_force, walk.tip_moment, walk)
+            if sol is not None:
+                return sol
+    e, res = mismatch(walk, True)
     if res <= tol:
-        return replace(sol, iterations=total, residual=res)
+        return replace(walk, iterations=iters, residual=res)
     raise ConvergenceError(
-        f"flexbeam equilibrium did not converge in {total} iterations at {where} "
-        f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, "
-        "also iterating on the tip loads)"
+        f"flexbeam equilibrium did not converge in {iters} iterations at {where} "
+        f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, also "
+        "walking on the tip loads)"
     )
+
+
+#: Largest pose (|u|/l or |phi| [rad]) that solve_tip_pose attempts from its linear
+#: predictor without a guess; larger ones walk on the loads from the unloaded beam.
+_DIRECT_POSE = 0.2
+#: Largest pose change per step of that walk [l, rad].
+_POSE_STEP = 0.2
 
 
 def _pose_predictor(
