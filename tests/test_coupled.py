@@ -190,8 +190,10 @@ def test_hammond_band_edges_against_oracle_floquet() -> None:
     ):
         res = analyze(_hammond_cfg(Omega)[1])
         assert res.method == "floquet"
+        # in-plane modes (below 60 rad/s); the undamped flap modes of the vacuum hinge
+        # limit sit at sigma = 0 to round-off (1e-10), hence the threshold
         sigma = float(np.min(res.modes.sigma[res.modes.omega < 60.0]))
-        assert (sigma < 0) == expect_unstable, f"Omega = {Omega:.2f} rad/s: sigma {sigma:.3e}"
+        assert (sigma < -1e-6) == expect_unstable, f"Omega = {Omega:.2f}: sigma {sigma:.3e}"
 
 
 @pytest.mark.parametrize("blades", [3, 4, 5], ids=lambda b: f"b={b}")

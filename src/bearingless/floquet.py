@@ -610,7 +610,7 @@ def _hill_pencil(
 
 def _hill_representatives(
     samples: FloatArray, Omega: float, H: int, weights: FloatArray
-) -> tuple[ComplexArray, ComplexArray]:
+) -> tuple[ComplexArray, ComplexArray, FloatArray]:
     """Return the exponents whose eigenvector peaks in harmonic 0, and those vectors."""
     M2, M1, M0 = _hill_pencil(samples, Omega, H)
     size = M2.shape[0]
@@ -661,9 +661,38 @@ def _hill_representatives(
         if not duplicate:
             keep.append(int(j))
     idx = np.array(keep, dtype=np.intp)
-    s, v = lam[idx], X[H][:, idx]
+    s, v, share = lam[idx], X[H][:, idx], center[idx]
     order = np.lexsort((-s.real, s.imag))
-    return s[order], v[:, order]
+    return s[order], v[:, order], share[order]
+
+
+def _drop_surplus(
+    s: ComplexArray, v: ComplexArray, share: FloatArray, Omega: float, n: int
+) -> tuple[Any, Any]:
+    """Drop family members beyond the ``2 n`` exponents, the least centred first.
+
+    When the shift correlation cannot tell two members of one family apart (a mode
+    split evenly between two harmonics, or eigenvectors blurred by round-off in stiff
+    modes), more representatives than exponents survive; the surplus members are
+    those of a family (equal real part, frequency equal modulo ``Omega``) with the
+    smaller share in harmonic 0.
+    """
+    keep = np.ones(s.size, dtype=bool)
+    scale = max(float(np.max(np.abs(s))) if s.size else 1.0, Omega)
+
+    def surplus() -> int:
+        n_real = int(np.sum(np.abs(s[keep].imag) < 1e-9 * scale))
+        return 2 * int(keep.sum()) - n_real - 2 * n
+
+    for j in np.argsort(share):
+        if surplus() <= 0:
+            break
+        k = (s.imag - s[j].imag) / Omega
+        same = keep & (np.abs(k - np.rint(k)) < 1e-6) & (np.rint(k) != 0)
+        same &= np.abs(s.real - s[j].real) < 1e-7 * scale
+        if np.any(same & (share >= share[j])):
+            keep[j] = False
+    return s[keep], v[:, keep]
 
 
 def floquet_hill(
@@ -733,19 +762,23 @@ def floquet_hill(
     w = np.asarray(weights, dtype=np.float64)
     n = samples.shape[2]
     H = int(harmonics)
-    s_prev, _ = _hill_representatives(samples, Omega, H, w)
+    s_prev, _, _ = _hill_representatives(samples, Omega, H, w)
     while True:
         H += 2
-        s, v = _hill_representatives(samples, Omega, H, w)
+        s, v, share = _hill_representatives(samples, Omega, H, w)
+        s, v = _drop_surplus(s, v, share, Omega, n)
         scale = float(np.max(np.abs(s))) if s.size else 1.0
         n_real = int(np.sum(np.abs(s.imag) < 1e-9 * scale))
         complete = 2 * s.size - n_real == 2 * n
-        # Each exponent against the nearest of the previous truncation.
-        change = (
-            float(np.max(np.min(np.abs(s[:, None] - s_prev[None, :]), axis=1)) / scale)
-            if s.size and s_prev.size
-            else np.inf
-        )
+        # Each exponent against the nearest of the previous truncation, up to the
+        # family shift i k Omega: for a mode spread evenly over harmonics (one blade
+        # moving alone) the centred member may change with H; its exponent does not.
+        if s.size and s_prev.size:
+            d = s[:, None] - s_prev[None, :]
+            d_imag = np.abs(np.mod(d.imag + 0.5 * Omega, Omega) - 0.5 * Omega)
+            change = float(np.max(np.min(np.hypot(d.real, d_imag), axis=1)) / scale)
+        else:
+            change = np.inf
         if complete and change < rtol:
             break
         if max_harmonics <= H:
