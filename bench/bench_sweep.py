@@ -1,0 +1,125 @@
+"""Benchmark: sweeps, parallel runs and the figures.
+
+Targets (issue 6): a warm-started sweep costs under 2 ms per point hub-fixed and under
+10 ms coupled (b = 4); ``--jobs 2`` is at least 1.7x faster than ``--jobs 1`` on a
+400-point sweep; ``bearingless figures`` makes all 13 figures in under 60 s on two cores.
+Run (the guard below is needed: parallel runs spawn processes that import this file):
+
+    python bench/bench_sweep.py [--repeat N] [--skip-figures]
+
+Prints, for each measurement, the best of ``N`` repeats (default 3; on a shared machine
+the best is the least disturbed) and, for the parallel comparison, both timings of each
+repeat, taken back to back so that a change of load hits both.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import tempfile
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from bearingless.analysis import analyze
+from bearingless.config import load_config, replace_key
+from bearingless.errors import NotImplementedAnalysisError
+from bearingless.figures import write_figures
+from bearingless.sweep import sweep
+
+
+def best(fn: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def per_point(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
+    cfg = load_config(preset)
+    try:
+        analyze(cfg)  # JIT caches loaded, first-call overheads paid
+    except NotImplementedAnalysisError as error:
+        print(f"{preset:<22} not implemented: {error}")
+        return
+
+    def bare() -> None:  # analyze alone, each point from its neighbour
+        guess = None
+        for v in values:
+            guess = analyze(replace_key(cfg, key, float(v)), guess=guess)
+
+    n = values.size
+    t_bare = best(bare, repeat)
+    t_sweep = best(lambda: sweep(cfg, {key: values}), repeat)
+    result = sweep(cfg, {key: values})
+    iterations = statistics.mean(int(i) for i in result.iterations if i > 0)
+    refined = sum(len(t.refined) for t in result.tracking)
+    print(
+        f"{preset:<22} {n:>4} points  analyze {1e3 * t_bare / n:6.2f} ms/point  "
+        f"sweep {1e3 * t_sweep / n:6.2f} ms/point (tracking, {refined} refined steps, "
+        f"chunk cold starts)  {iterations:.1f} Newton iterations/point"
+    )
+
+
+def parallel(repeat: int) -> None:
+    cfg = load_config("nominal")
+    vary = {"analysis.pitch": np.linspace(0.0, 0.3, 400)}
+    sweep(cfg, {"analysis.pitch": [0.1]})
+    rows = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        serial = sweep(cfg, vary, jobs=1)
+        t1 = time.perf_counter()
+        two = sweep(cfg, vary, jobs=2)
+        t2 = time.perf_counter()
+        rows.append((t1 - t0, t2 - t1))
+        same = all(
+            (p.modes is None and q.modes is None)
+            or np.array_equal(p.modes.eigenvalues, q.modes.eigenvalues)
+            for p, q in zip(serial.points, two.points, strict=True)
+        )
+        print(
+            f"400-point sweep: jobs 1 {t1 - t0:6.2f} s, jobs 2 {t2 - t1:6.2f} s, "
+            f"speedup {(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
+        )
+    s, p = min(r[0] for r in rows), min(r[1] for r in rows)
+    print(f"best of {repeat}: jobs 1 {s:.2f} s, jobs 2 {p:.2f} s, speedup {s / p:.2f}x")
+
+
+def figures(repeat: int) -> None:
+    for jobs in (2, 1):
+        times = []
+        for _ in range(repeat):
+            with tempfile.TemporaryDirectory() as out:
+                t0 = time.perf_counter()
+                data = write_figures(out, jobs=jobs)
+                times.append(time.perf_counter() - t0)
+        drawn = sum(d.complete for d in data)
+        print(
+            f"bearingless figures --jobs {jobs}: {min(times):.1f} s (best of {repeat}), "
+            f"{drawn} of {len(data)} figures complete"
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--skip-figures", action="store_true")
+    args = parser.parse_args()
+    print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the start")
+    per_point("nominal", "analysis.pitch", np.linspace(0.0, 0.3, 121), args.repeat)
+    per_point("case-III-T", "analysis.pitch", np.linspace(0.0, 0.3, 121), args.repeat)
+    per_point("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
+    per_point("ground-resonance-IIB", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
+    parallel(args.repeat)
+    if not args.skip_figures:
+        figures(args.repeat)
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
+
+
+if __name__ == "__main__":
+    main()
