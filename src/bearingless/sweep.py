@@ -89,8 +89,8 @@ _T = TypeVar("_T")
 _R = TypeVar("_R")
 
 #: Points per chunk by default: the unit of parallel work, checkpointing and resume.
-#: A cold start costs about one Newton iteration more than a warm one, so 1 point in 25
-#: starting cold costs under 1 % of a hub-fixed sweep.
+#: A cold start takes 1.5-2 Newton iterations more than a warm one (5.5 or 6 against
+#: 4), so 1 point in 25 starting cold adds about 1.5 % to a sweep's iterations.
 DEFAULT_CHUNK_SIZE = 25
 #: Upper frequency of the modes shown by default in tables and plots [per rev]: the
 #: rotor modes of [H79] (lag ~0.7, flap ~1.1, torsion ~2.5), not the stiff flexbeam ones.
