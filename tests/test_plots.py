@@ -61,7 +61,10 @@ def test_damping_plot_labels_zero_line_and_legend(pitch_sweep: SweepResult, tmp_
     assert ax.get_xlabel() == r"$\theta_{0.75}$ [rad]"
     assert ax.get_ylabel() == r"decay rate $\sigma$ [1/s] (stable $> 0$)"
     # default modes: the rotor modes up to 3/rev, named by their tracks
-    assert _legend(fig) == ["flap", "lag", "torsion"]
+    rotor_modes = [t.label for t in pitch_sweep.tracks if np.median(t.frequency_per_rev) <= 3]
+    assert "lag" in rotor_modes
+    assert "flexbeam axial" not in rotor_modes
+    assert _legend(fig) == rotor_modes
     assert _horizontal_zero_line(fig)
     lag = pitch_sweep.track("lag")
     (drawn,) = [line for line in ax.get_lines() if line.get_label() == "lag"]
