@@ -464,7 +464,9 @@ def test_dask_local_cluster_equals_the_serial_run_bitwise(processes: bool) -> No
 # --------------------------------------------------------------------------- imports
 
 
-@pytest.mark.parametrize("module", ["bearingless.sweep", "bearingless.sweepio"])
+@pytest.mark.parametrize(
+    "module", ["bearingless.sweep", "bearingless.sweepresult", "bearingless.sweepio"]
+)
 def test_import_does_not_load_matplotlib(module: str) -> None:
     code = f"import sys, {module}; print('matplotlib' in sys.modules)"
     proc = subprocess.run(

@@ -37,7 +37,8 @@ from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from .errors import BearinglessError
-from .sweep import MAX_PER_REV, SweepResult, Track, describe_key
+from .sweep import describe_key
+from .sweepresult import MAX_PER_REV, SweepResult, Track
 
 __all__ = [
     "parameter_label",

@@ -28,7 +28,7 @@ from .config import Config, config_from_dict, config_from_toml, dumps_toml
 from .errors import ConfigError
 from .io import json_document, jsonable, write_text
 from .modes import Modes
-from .sweep import PointResult, SweepResult, _converged, _modes_at, assemble
+from .sweepresult import PointResult, SweepResult, _converged, _modes_at, assemble
 from .tracking import Tracking
 
 __all__ = ["read_sweep", "sweep_document", "sweep_table", "write_sweep"]
