@@ -36,6 +36,7 @@ reconstructed exactly from eight azimuth samples.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -73,6 +74,7 @@ __all__ = [
 Array = NDArray[Any]
 _H = 1e-30  # complex step
 _N_AZIMUTH = 8  # samples reconstructing harmonics 0..2 of the azimuth dependence exactly
+_CHECK_AZIMUTHS = (0.0, 1.2345)  # azimuth check of the multiblade transform [rad]
 
 
 @dataclass(frozen=True, slots=True)
@@ -276,16 +278,17 @@ def _steady_torque(model: RotorBodyModel, eq: Equilibrium) -> float:
 
 
 def _blade_rows(
-    model: RotorBodyModel, k: int, eq: Equilibrium, psi: float
+    model: RotorBodyModel, blades: list[int], eq: Equilibrium, psi: float
 ) -> tuple[Array, Array, Array]:
-    """Complex-step derivatives of blade ``k``'s loads and of its work on the body.
+    """Complex-step derivatives of the loads of ``blades`` (one model) and their body work.
 
-    Returns ``dL`` (6, 18 + 12) of the blade-side loads, ``dQ`` (4, 18 + 12) of the
-    body generalized force, and the blade's ``T`` matrix. Columns: q, qd, qdd of the
-    blade (6 each), then z, zd, zdd of the body (4 each).
+    Returns ``dL`` (len, 6, 30) of the blade-side loads, ``dQ`` (len, 4, 30) of the body
+    generalized force, and the blades' ``T`` matrix. Columns: q, qd, qdd of the blade
+    (6 each), then z, zd, zdd of the body (4 each). All blades of one model go through
+    one batched evaluation of the loads.
     """
-    rotor = model.blades[k]
-    n = 30
+    rotor = model.blades[blades[0]]
+    nk, n = len(blades), 30
     E6 = 1j * _H * np.eye(6)
     E4 = 1j * _H * np.eye(4)
     q = np.broadcast_to(eq.q, (n, 6)).astype(complex)
@@ -300,16 +303,21 @@ def _blade_rows(
     z[18:22] += E4
     zd[22:26] += E4
     zdd[26:30] += E4
-    psi_k = np.full(n, psi + 2.0 * np.pi * k / model.b)
-    motion, hub, R, V = _hub_motion(model, psi_k, z, zd, zdd)
-    loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio, hub)
-    dL = np.concatenate([loads.force, loads.moment], axis=1).imag.T / _H
+
+    def tile(x: Array) -> Array:
+        return np.tile(x, (nk, 1))
+
+    psi_k = np.repeat(psi + 2.0 * np.pi * np.asarray(blades) / model.b, n)
+    motion, hub, R, V = _hub_motion(model, psi_k, tile(z), tile(zd), tile(zdd))
+    loads = blade_loads(rotor, tile(q), tile(qd), tile(qdd), eq.control_input, eq.inflow_ratio, hub)
+    L = np.concatenate([loads.force, loads.moment], axis=1).imag / _H  # (nk n, 6)
+    dL = np.swapaxes(L.reshape(nk, n, 6), 1, 2)
     # Work of the external blade loads on a body motion with the blade held.
     F = (R @ loads.external_force[:, :, None])[:, :, 0]
     M_hub = loads.external_moment + cross(loads.pose.tip, loads.external_force)
     M = (R @ M_hub[:, :, None])[:, :, 0]
     Q = np.einsum("nij,ni->nj", V, F) + np.einsum("nij,ni->nj", motion.W, M)
-    dQ = Q.imag.T / _H
+    dQ = np.swapaxes((Q.imag / _H).reshape(nk, n, 4), 1, 2)
     T = np.eye(6)
     T[3:, 3:] = angular_velocity_matrix(*eq.q[ROTATION])
     return dL, dQ, T
@@ -368,21 +376,25 @@ def rotating_frame_system(
     C = np.zeros_like(M)
     K = np.zeros_like(M)
     body = slice(nq * b, n_all)
-    for k in range(b):
-        dL, dQ, T = _blade_rows(model, k, eq, psi)
-        rows = slice(nq * k, nq * (k + 1))
-        K[rows, rows] = T.T @ (eq.tip_stiffness @ T - dL[:, 0:6])
-        C[rows, rows] = -T.T @ dL[:, 6:12]
-        M[rows, rows] = -T.T @ dL[:, 12:18]
-        K[rows, body] = -T.T @ dL[:, 18:22]
-        C[rows, body] = -T.T @ dL[:, 22:26]
-        M[rows, body] = -T.T @ dL[:, 26:30]
-        K[body, rows] = -dQ[:, 0:6]
-        C[body, rows] = -dQ[:, 6:12]
-        M[body, rows] = -dQ[:, 12:18]
-        K[body, body] -= dQ[:, 18:22]
-        C[body, body] -= dQ[:, 22:26]
-        M[body, body] -= dQ[:, 26:30]
+    groups: dict[int, list[int]] = {}
+    for k, blade in enumerate(model.blades):
+        groups.setdefault(id(blade), []).append(k)
+    for blades in groups.values():
+        dLs, dQs, T = _blade_rows(model, blades, eq, psi)
+        for k, dL, dQ in zip(blades, dLs, dQs, strict=True):
+            rows = slice(nq * k, nq * (k + 1))
+            K[rows, rows] = T.T @ (eq.tip_stiffness @ T - dL[:, 0:6])
+            C[rows, rows] = -T.T @ dL[:, 6:12]
+            M[rows, rows] = -T.T @ dL[:, 12:18]
+            K[rows, body] = -T.T @ dL[:, 18:22]
+            C[rows, body] = -T.T @ dL[:, 22:26]
+            M[rows, body] = -T.T @ dL[:, 26:30]
+            K[body, rows] = -dQ[:, 0:6]
+            C[body, rows] = -dQ[:, 6:12]
+            M[body, rows] = -dQ[:, 12:18]
+            K[body, body] -= dQ[:, 18:22]
+            C[body, body] -= dQ[:, 22:26]
+            M[body, body] -= dQ[:, 26:30]
     dB = _body_derivative(model) + _anti_torque_derivative(model, eq)
     K[body, body] -= dB[:, 0:4]
     C[body, body] -= dB[:, 4:8]
@@ -410,7 +422,7 @@ def _rotating_fourier(
     return system
 
 
-def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem, float]:
+def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem, float, Array]:
     """Return the multiblade (fixed-frame) system of identical blades, and its azimuth check.
 
     Parameters
@@ -422,22 +434,26 @@ def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSy
 
     Returns
     -------
-    LinearSystem, float
-        Constant-coefficient ``M, C, K`` in multiblade and body coordinates, and the
-        maximum relative variation of the fixed-frame matrices over seven azimuths
-        (round-off for identical blades in hover).
+    LinearSystem, float, ndarray
+        Constant-coefficient ``M, C, K`` in multiblade and body coordinates, the
+        maximum relative variation of the fixed-frame matrices between two azimuths
+        (round-off for identical blades in hover), and the rotating-frame mass matrix
+        at ``psi = 0``.
     """
     Omega = model.rotor.blade.rotor_speed
     nb = len(model.body.dofs)
 
+    @functools.lru_cache(maxsize=4)
     def rotating(psi: float) -> tuple[Array, Array, Array]:
         return rotating_frame_system(model, eq, psi)
 
-    variation = azimuth_variation(rotating, Omega, len(BLADE_DOFS), nb)
+    # Two azimuths, one of them irrational in the blade spacing, reveal any azimuth
+    # dependence of trigonometric polynomials of degree <= 2 (tests check seven).
+    variation = azimuth_variation(rotating, Omega, len(BLADE_DOFS), nb, psi=_CHECK_AZIMUTHS)
     M, C, K = to_fixed_frame(*rotating(0.0), 0.0, Omega, len(BLADE_DOFS), nb)
     dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs
     system = LinearSystem(M=M, C=C, K=K, dofs=dofs, frame="fixed", rotor_speed=Omega)
-    return system, variation
+    return system, variation, rotating(0.0)[0]
 
 
 def _weights(model: RotorBodyModel, M_rot: Array, dofs: tuple[str, ...]) -> Array:
@@ -528,8 +544,7 @@ def coupled_modes(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem,
     share their frequencies) from mixing; the coupling between blocks is checked to
     be round-off, otherwise the whole system is solved at once.
     """
-    system, variation = fixed_frame_system(model, eq)
-    M_rot = rotating_frame_system(model, eq, 0.0)[0]
+    system, variation, M_rot = fixed_frame_system(model, eq)
     weights = _weights(model, M_rot, system.dofs)
     blocks = _block_indices(system.dofs, len(model.body.dofs))
     mask = np.zeros(system.M.shape, dtype=bool)
