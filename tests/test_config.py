@@ -942,7 +942,7 @@ def test_derived_quantities_of_nominal(nominal: Config) -> None:
         2e4 / (0.5 * I_beta * Omega0**2), rel=1e-14
     )
     assert nominal.flexbeam_lag_stiffness_nondim == pytest.approx(
-        4e5 / (0.5 * I_beta * Omega0**2), rel=1e-14
+        8.1e4 / (0.5 * I_beta * Omega0**2), rel=1e-14
     )
     assert nominal.flexbeam_torsion_stiffness_nondim == pytest.approx(
         1.5e3 / (0.5 * I_beta * Omega0**2), rel=1e-14
