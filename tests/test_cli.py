@@ -50,7 +50,7 @@ def test_show_prints_a_loadable_configuration_and_derived_quantities(capsys: Any
     for name in ("radius", "lock_number", "solidity", "flexbeam_lag_stiffness_nondim"):
         assert f"#   {name} " in out
     assert "lag ~0.7/rev, flap ~1.1/rev, torsion ~2.5/rev" in out
-    assert "to be confirmed by the physics" in out
+    assert "confirmed by the analysis" in out
 
 
 def test_show_is_the_default_config(capsys: Any) -> None:

@@ -167,8 +167,8 @@ def _derived_block(cfg: Config, meta: Mapping[str, Any], overridden: bool) -> st
     if targets:
         listed = ", ".join(f"{mode} ~{f:g}/rev" for mode, f in targets.items())
         lines.append(
-            "# Target frequencies at Omega_0 documented for this preset (to be "
-            "confirmed by the physics):"
+            "# Target frequencies at Omega_0 documented for this preset (confirmed by "
+            "the analysis: docs/presets.md):"
         )
         lines.append(f"#   {listed}" + ("  (for the file without --set)" if overridden else ""))
     return "\n".join(lines) + "\n"
