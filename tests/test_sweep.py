@@ -692,3 +692,13 @@ def test_cli_sweep_on_a_dask_scheduler_equals_the_serial_run(
         read_sweep(out),
         sweep(load_config("nominal"), {"analysis.pitch": np.linspace(0, 0.3, 4)}, chunk_size=2),
     )
+
+
+def test_a_lambda_link_runs_on_local_processes() -> None:
+    # links are evaluated in the calling process: a lambda need not pickle
+    cfg = load_config("case-I")
+    vary = {"analysis.pitch": [0.0, 0.1, 0.2]}
+    link = {"flexbeam.pitch": lambda v: 0.5 * v["analysis.pitch"]}
+    result = sweep(cfg, vary, link=link, jobs=2, chunk_size=2)
+    assert np.array_equal(result.parameters["flexbeam.pitch"], [0.0, 0.05, 0.1])
+    _assert_same(result, sweep(cfg, vary, link=link, chunk_size=2))

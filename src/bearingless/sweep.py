@@ -232,12 +232,6 @@ class _Plan:
             parent = -1
         return parent if parent >= chunk_start else -1
 
-    def configure(self, index: int) -> Config:
-        cfg = self.cfg
-        for key, value in self.settings(index).items():
-            cfg = replace_key(cfg, key, value)
-        return cfg
-
     def rows(self) -> list[range]:
         return _rows(self.shape, self.grid)
 
@@ -297,9 +291,22 @@ def _make_plan(
 
 @dataclass(frozen=True, slots=True)
 class _Chunk:
-    plan: _Plan
-    start: int
-    stop: int
+    """What a worker needs for one chunk: the base configuration and its points.
+
+    ``points`` holds ``(index, settings, parent)`` per point, settings being the varied
+    and linked values (links evaluated here, in the calling process, so a link may be
+    any function) and parent the point whose equilibrium starts it (-1: cold).
+    """
+
+    cfg: Config
+    points: tuple[tuple[int, dict[str, Any], int], ...]
+
+    @classmethod
+    def of(cls, plan: _Plan, start: int, stop: int) -> _Chunk:
+        return cls(
+            plan.cfg,
+            tuple((k, plan.settings(k), plan.parent(k, start)) for k in range(start, stop)),
+        )
 
 
 def _run_chunk(chunk: _Chunk) -> list[PointResult]:
@@ -317,15 +324,16 @@ def _run_chunk(chunk: _Chunk) -> list[PointResult]:
 
 
 def _run_points(chunk: _Chunk) -> list[PointResult]:
-    plan = chunk.plan
     solved: dict[int, StabilityResult] = {}
     out: list[PointResult] = []
-    for k in range(chunk.start, chunk.stop):
+    for k, settings, parent in chunk.points:
         speed = math.nan
         try:
-            cfg = plan.configure(k)
+            cfg = chunk.cfg
+            for key, value in settings.items():
+                cfg = replace_key(cfg, key, value)
             speed = cfg.rotor_speed
-            res = analyze(cfg, guess=solved.get(plan.parent(k, chunk.start)))
+            res = analyze(cfg, guess=solved.get(parent))
         except NotImplementedAnalysisError:
             raise
         except BearinglessError as error:
@@ -478,7 +486,7 @@ def _execute(
     done: Callable[[list[PointResult]], None],
 ) -> None:
     """Run ``chunks``, calling ``done(records)`` in the main process as each finishes."""
-    tasks = [_Chunk(plan, a, b) for a, b in chunks]
+    tasks = [_Chunk.of(plan, a, b) for a, b in chunks]
     if client is not None:
         _execute_dask(tasks, client, done)
     else:
@@ -566,8 +574,8 @@ def sweep(
     link
         ``{key: target}``: a key that follows a varied key (``{"flexbeam.pitch":
         "analysis.pitch"}``) or a function of the varied values
-        (``lambda v: -v["flexbeam.pitch"]``; module-level, so that it pickles, when
-        ``jobs > 1`` or with a ``client``).
+        (``lambda v: -v["analysis.pitch"]``: ``{varied key: value}`` -> value, called
+        in this process, so any function will do, also with ``jobs`` or a ``client``).
     grid
         With several varied keys: the Cartesian product (row-major, the last key
         fastest) when true, else the lists moved together point by point (equal lengths).
