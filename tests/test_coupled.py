@@ -349,3 +349,27 @@ def test_linearization_matches_central_difference_of_equations_of_motion() -> No
             errs.append(np.abs(D - exact).max() / np.abs(exact).max())
         order = np.log2(errs[0] / errs[1])
         assert abs(order - 2.0) < 0.3 or errs[0] < 1e-9, (order, errs)
+
+
+@pytest.mark.parametrize("preset", ["air-resonance-IIA", "ground-resonance-IIB"])
+def test_coupled_vacuum_without_dampers_is_conservative(preset: str) -> None:
+    """Vacuum, gear springs without dampers, gravity on: every sigma zero to round-off.
+
+    Blades, flexbeams, control systems, body, gear springs and gravity derive from a
+    Lagrangian in the rotating frame; the multiblade system is gyroscopic-conservative.
+    Tolerance 1e-10 of the largest |s| (the flexbeam axial modes, ~4e3 rad/s): the
+    equilibrium is converged to a scaled residual of 1e-10, and the stiffness is
+    symmetric only to that order off the exact equilibrium (measured 1.3e-11).
+    """
+    cfg = load_config(
+        preset,
+        [
+            "aero.air_density=0.0",
+            "landing_gear.damping=[0,0,0,0]",
+            "rotor.speed_ratio=0.7",
+            "flexbeam.precone=0.03",
+            "blade.precone=0.02",
+        ],
+    )
+    modes = analyze(cfg).modes
+    assert np.all(np.abs(modes.sigma) < 1e-10 * np.abs(modes.eigenvalues).max())
