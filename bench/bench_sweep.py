@@ -65,17 +65,24 @@ def per_point(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
     )
 
 
-def parallel(repeat: int) -> None:
-    cfg = load_config("nominal")
-    vary = {"analysis.pitch": np.linspace(0.0, 0.3, 400)}
-    sweep(cfg, {"analysis.pitch": [0.1]})
+def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
+    """Time jobs=1 and jobs=2 back to back: wall and CPU time, workers included."""
+    cfg = load_config(preset)
+    try:
+        analyze(cfg)
+    except NotImplementedAnalysisError as error:
+        print(f"{preset:<22} not implemented: {error}")
+        return
+    vary = {key: values}
     rows = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, t0 = os.times(), time.perf_counter()
         serial = sweep(cfg, vary, jobs=1)
-        t1 = time.perf_counter()
+        c1, t1 = os.times(), time.perf_counter()
         two = sweep(cfg, vary, jobs=2)
-        t2 = time.perf_counter()
+        time.sleep(0.5)  # let the workers exit, so that their CPU time is counted
+        c2, t2 = os.times(), time.perf_counter() - 0.5
+        cpu = [sum(b[i] - a[i] for i in (0, 1, 2, 3)) for a, b in ((c0, c1), (c1, c2))]
         rows.append((t1 - t0, t2 - t1))
         same = all(
             (p.modes is None and q.modes is None)
@@ -83,11 +90,12 @@ def parallel(repeat: int) -> None:
             for p, q in zip(serial.points, two.points, strict=True)
         )
         print(
-            f"400-point sweep: jobs 1 {t1 - t0:6.2f} s, jobs 2 {t2 - t1:6.2f} s, "
-            f"speedup {(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
+            f"{preset:<22} {values.size:>5} points: jobs 1 {t1 - t0:6.2f} s (CPU {cpu[0]:5.2f} s), "
+            f"jobs 2 {t2 - t1:6.2f} s (CPU {cpu[1]:5.2f} s), speedup "
+            f"{(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
         )
     s, p = min(r[0] for r in rows), min(r[1] for r in rows)
-    print(f"best of {repeat}: jobs 1 {s:.2f} s, jobs 2 {p:.2f} s, speedup {s / p:.2f}x")
+    print(f"{'':<22} best of {repeat}: jobs 1 {s:.2f} s, jobs 2 {p:.2f} s, speedup {s / p:.2f}x")
 
 
 def figures(repeat: int) -> None:
@@ -115,7 +123,10 @@ def main() -> None:
     per_point("case-III-T", "analysis.pitch", np.linspace(0.0, 0.3, 121), args.repeat)
     per_point("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
     per_point("ground-resonance-IIB", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
-    parallel(args.repeat)
+    pitch = "analysis.pitch"
+    parallel("nominal", pitch, np.linspace(0.0, 0.3, 400), args.repeat)
+    parallel("nominal", pitch, np.linspace(0.0, 0.3, 1600), args.repeat)
+    parallel("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 400), 1)
     if not args.skip_figures:
         figures(args.repeat)
     print(f"load average {os.getloadavg()[0]:.2f} at the end")

@@ -530,7 +530,9 @@ def _caller_runs(
             collect(block=False)
         collect(block=True)
     finally:
-        executor.shutdown(wait=True, cancel_futures=True)
+        # every result is in (or the run failed): the idle workers exit on their own,
+        # no need to wait the ~0.2 s it takes them
+        executor.shutdown(wait=False, cancel_futures=True)
 
 
 def _execute_dask(tasks: Sequence[_Chunk], client: Any, done: Callable[[Any], None]) -> None:
