@@ -19,8 +19,8 @@ blade exerts on the flexbeam to hold its tip at the pose, from the exact flexbea
 solution (:func:`bearingless.flexbeam.solve_tip_pose`). The first six rows are the
 generalized forces of the virtual work :math:`\delta W = \delta r_P\cdot F +
 \delta\phi\cdot M` with :math:`\delta\phi = H\,\delta(\zeta,\beta,\theta)`. The Jacobian is
-exact: complex-step derivatives of the blade loads and the exact flexbeam tangent
-stiffness.
+exact: complex-step derivatives of the blade loads, the exact flexbeam tangent
+stiffness, and the derivative of :math:`H^T` acting on the moment unbalance.
 
 The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) angle of the
 [H79] sequence of the blade frame in hub axes, :math:`C_{hub,blade} = R_3 R_2 R_1(\theta_{0.75})`
@@ -330,6 +330,11 @@ def solve_equilibrium(
         dL = L.imag.T / _COMPLEX_STEP  # (6, n_unknown)
         dL[:, :6] -= K_tip @ T_blk
         J[:6] = T_blk.T @ dL
+        # and the change of H^T itself (zero at the solution, but it keeps Newton
+        # quadratic on the way there): rows 3-5 of the batch perturb the angles.
+        unbalance = L[0].real[3:] - L_fb[3:]
+        dH = loads.pose.H.imag[3:6] / _COMPLEX_STEP  # (3 angles, 3, 3)
+        J[3:6, 3:6] += np.einsum("kji,j->ik", dH, unbalance)
         if kind == "pitch":
             th = pitch_075(loads.pose)
             R[6] = th[0].real - value
