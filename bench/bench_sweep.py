@@ -15,6 +15,8 @@ repeat, taken back to back so that a change of load hits both.
 from __future__ import annotations
 
 import argparse
+import math
+import multiprocessing
 import os
 import statistics
 import tempfile
@@ -28,6 +30,24 @@ from bearingless.config import load_config, replace_key
 from bearingless.errors import NotImplementedAnalysisError
 from bearingless.figures import write_figures
 from bearingless.sweep import sweep
+
+
+def machine_busy() -> float:
+    """CPU time used by every process on the machine so far [core-seconds] (Linux)."""
+    try:
+        with open("/proc/stat") as f:
+            fields = f.readline().split()[1:]
+    except OSError:
+        return math.nan
+    ticks = [int(x) for x in fields]
+    return (sum(ticks) - ticks[3] - ticks[4]) / os.sysconf("SC_CLK_TCK")
+
+
+def own_cpu() -> float:
+    """CPU time of this process and its reaped children [s]."""
+    multiprocessing.active_children()  # reaps finished workers, so that they count
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
 
 
 def best(fn: Callable[[], object], repeat: int) -> float:
@@ -76,22 +96,25 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
     vary = {key: values}
     rows = []
     for _ in range(repeat):
-        c0, t0 = os.times(), time.perf_counter()
+        b0, c0, t0 = machine_busy(), own_cpu(), time.perf_counter()
         serial = sweep(cfg, vary, jobs=1)
-        c1, t1 = os.times(), time.perf_counter()
+        b1, c1, t1 = machine_busy(), own_cpu(), time.perf_counter()
         two = sweep(cfg, vary, jobs=2)
+        t2 = time.perf_counter()
         time.sleep(0.5)  # let the workers exit, so that their CPU time is counted
-        c2, t2 = os.times(), time.perf_counter() - 0.5
-        cpu = [sum(b[i] - a[i] for i in (0, 1, 2, 3)) for a, b in ((c0, c1), (c1, c2))]
+        b2, c2 = machine_busy(), own_cpu()
         rows.append((t1 - t0, t2 - t1))
         same = all(
             (p.modes is None and q.modes is None)
             or np.array_equal(p.modes.eigenvalues, q.modes.eigenvalues)
             for p, q in zip(serial.points, two.points, strict=True)
         )
+        # the other processes' CPU time during each run: a fair comparison needs ~0
+        other = ((b1 - b0) - (c1 - c0), (b2 - b1) - (c2 - c1))
         print(
-            f"{preset:<22} {values.size:>5} points: jobs 1 {t1 - t0:6.2f} s (CPU {cpu[0]:5.2f} s), "
-            f"jobs 2 {t2 - t1:6.2f} s (CPU {cpu[1]:5.2f} s), speedup "
+            f"{preset:<22} {values.size:>5} points: jobs 1 {t1 - t0:6.2f} s "
+            f"(CPU {c1 - c0:5.2f} s, others {other[0]:5.2f}), jobs 2 {t2 - t1:6.2f} s "
+            f"(CPU {c2 - c1:5.2f} s, others {other[1]:5.2f}), speedup "
             f"{(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
         )
     s, p = min(r[0] for r in rows), min(r[1] for r in rows)
