@@ -1,0 +1,524 @@
+r"""The simulated rotor: its model and its exact nonlinear residual, batched.
+
+Private to :mod:`bearingless.simulate` (which documents the equations and re-exports
+the public names). The residual is that of :func:`bearingless.coupled.equations_of_motion`
+-- blade ``k``: :math:`T_k^T (L_{b,k} - L_{fb,k})`; body: the virtual work of the blades'
+external loads plus the body's own inertia, weight, landing gear and anti-torque --
+evaluated for a batch of rows at once so that complex-step derivatives along many
+directions (accelerations for the mass matrix; coordinates and rates for the
+Jacobian) cost one call of :func:`bearingless.equilibrium.blade_loads` per group of
+identical blades. The flexbeam enters the rows of a complex step through its exact
+tangent, :math:`L_{fb}(q + i h e) = L_{fb}(q) + i h K_{tip} T e`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .blade import BLADE_DOFS, ROTATION, TRANSLATION, HubMotion
+from .coupled import RotorBodyModel, trim_target
+from .equilibrium import Equilibrium, RotorModel, blade_loads, solve_equilibrium
+from .flexbeam import FlexbeamSolution, solve_tip_pose, tip_stiffness
+from .frames import (
+    angular_velocity_matrix,
+    cross,
+    rot3,
+    rotation_from_angles,
+    vector_from_rotation,
+)
+from .fuselage import BodyModel, BodyMotion, body_loads, body_motion
+from .multiblade import rotating_names
+
+__all__ = [
+    "Flexbeams",
+    "SimulationModel",
+    "State",
+    "accelerations",
+    "derivatives",
+    "flexbeams_at_pose",
+    "make_state",
+    "mass_matrix",
+    "residual",
+    "simulation_model",
+    "solve_flexbeams",
+    "t_matrix",
+]
+
+Array = NDArray[Any]
+
+_H = 1e-30  # complex step: derivatives exact to round-off
+_E3 = np.array([0.0, 0.0, 1.0])
+#: Flexbeam solve tolerance (nondimensional tip residual), as in ``equations_of_motion``.
+FLEXBEAM_TOL = 1e-13
+#: Coordinate kinds of a blade and of the body.
+_BLADE_KINDS = ("q", "qd", "qdd")
+
+
+@dataclass(frozen=True, slots=True)
+class SimulationModel:
+    """The simulated blades and body, and the equilibrium they start from."""
+
+    rotors: tuple[RotorModel, ...]  #: per simulated blade (own control and damper)
+    numbers: tuple[int, ...]  #: blade numbers 1..b of the simulated blades
+    azimuths: Array  #: azimuth of each simulated blade from blade 1 [rad]
+    blades: int  #: b, blades of the rotor [-]
+    body: BodyModel  #: body with its active coordinates (none for the hub-fixed blade)
+    equilibrium: Equilibrium  #: hover equilibrium: blade state, control input, inflow
+    steady_torque: float  #: rotor torque reacted in the body [N m]
+    case: str  #: ``analysis.case``
+
+    @property
+    def rotor(self) -> RotorModel:
+        """The nominal rotor model (blade 1's, with the working lag damper)."""
+        return self.rotors[0]
+
+    @property
+    def rotor_speed(self) -> float:
+        """Omega [rad/s]."""
+        return float(self.rotors[0].blade.rotor_speed)
+
+    @property
+    def n_blades(self) -> int:
+        """Number of simulated blades (1 for the hub-fixed blade, else ``b``)."""
+        return len(self.rotors)
+
+    @property
+    def body_dofs(self) -> tuple[str, ...]:
+        """Active body coordinates."""
+        return self.body.dofs
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        """Rotating-frame coordinate names: ``zeta[1]`` ... per blade, then the body."""
+        if self.n_blades == 1:
+            return BLADE_DOFS + self.body_dofs
+        return rotating_names(BLADE_DOFS, self.n_blades) + self.body_dofs
+
+    @property
+    def size(self) -> int:
+        """Number of second-order coordinates ``6 n_blades + n_body``."""
+        return 6 * self.n_blades + len(self.body_dofs)
+
+
+def simulation_model(cfg: Any, equilibrium: Equilibrium | None = None) -> SimulationModel:
+    """Return the simulation model of configuration ``cfg``.
+
+    Parameters
+    ----------
+    cfg
+        A validated :class:`bearingless.config.Config`; ``analysis.case`` selects the
+        hub-fixed blade (one blade, no body) or the coupled rotor-body system (all
+        ``b`` blades, ``lag_damper.inoperative`` blades without damper).
+    equilibrium
+        The hover equilibrium (e.g. ``analyze(cfg).equilibrium``); solved here when
+        ``None``, with the target of :func:`bearingless.analysis.analyze`.
+
+    Returns
+    -------
+    SimulationModel
+        Blades, body and equilibrium.
+    """
+    rb = RotorBodyModel.from_config(cfg)
+    hub_fixed = cfg.analysis.case == "hub_fixed"
+    if equilibrium is None:
+        target = None if hub_fixed else trim_target(cfg)
+        equilibrium = solve_equilibrium(rb.rotor, target)
+    b = rb.b
+    if hub_fixed:
+        rotors: tuple[RotorModel, ...] = (rb.rotor,)
+        numbers: tuple[int, ...] = (1,)
+        body = dataclasses.replace(
+            rb.body, dofs=(), gear_stiffness=np.zeros(4), gear_damping=np.zeros(4)
+        )
+    else:
+        rotors, numbers, body = rb.blades, tuple(range(1, b + 1)), rb.body
+    azimuths = 2.0 * np.pi * (np.asarray(numbers) - 1.0) / b
+    model = SimulationModel(
+        rotors=rotors,
+        numbers=numbers,
+        azimuths=azimuths,
+        blades=b,
+        body=body,
+        equilibrium=equilibrium,
+        steady_torque=0.0,
+        case=cfg.analysis.case,
+    )
+    return dataclasses.replace(model, steady_torque=_steady_torque(model))
+
+
+# --------------------------------------------------------------------------- loads
+
+
+def _hub(
+    model: SimulationModel, psi_k: Array, z: Array, zd: Array, zdd: Array
+) -> tuple[BodyMotion, HubMotion, Array, Array]:
+    """Return the body motion, the hub motion in each row's blade frame, R3 and V."""
+    motion = body_motion(model.body, z, zd, zdd)
+    v, a, V = motion.point(np.array([0.0, 0.0, model.body.hub_height]))
+    R = rot3(psi_k)
+    Rt = np.swapaxes(R, 1, 2)
+    Omega = model.rotor_speed
+
+    def to_hub(x: Array) -> Array:
+        return np.asarray((Rt @ x[:, :, None])[:, :, 0])
+
+    hub = HubMotion(
+        velocity=to_hub(v),
+        acceleration=to_hub(a),
+        angular_velocity=to_hub(motion.omega) + Omega * _E3,
+        angular_acceleration=to_hub(motion.alpha + Omega * cross(motion.omega, _E3)),
+        gravity=to_hub(motion.gravity),
+    )
+    return motion, hub, R, V
+
+
+def _steady_torque(model: SimulationModel) -> float:
+    """Return the steady torque of the ``b`` blades about the shaft [N m]."""
+    eq = model.equilibrium
+    z = np.zeros((1, 4))
+    _, hub, _, _ = _hub(model, np.zeros(1), z, z, z)
+    z6 = np.zeros((1, 6))
+    loads = blade_loads(model.rotor, eq.q[None], z6, z6, eq.control_input, eq.inflow_ratio, hub)
+    moment = loads.external_moment + cross(loads.pose.tip, loads.external_force)
+    return model.blades * float(moment[0, 2])
+
+
+def _rows(
+    model: SimulationModel,
+    rotor: RotorModel,
+    psi_k: Array,
+    q: Array,
+    qd: Array,
+    qdd: Array,
+    z: Array,
+    zd: Array,
+    zdd: Array,
+    L_fb: Array,
+) -> tuple[Array, Array]:
+    """Return the blade residual T^T (L_b - L_fb) (n, 6) and the blade's body work (n, 4).
+
+    Every argument has a leading batch axis ``n`` (complex rows for complex-step
+    derivatives); ``L_fb`` is the flexbeam load of each row.
+    """
+    eq = model.equilibrium
+    motion, hub, R, V = _hub(model, psi_k, z, zd, zdd)
+    loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio, hub)
+    L = np.concatenate([loads.force, loads.moment], axis=1)
+    T = np.zeros((q.shape[0], 6, 6), dtype=loads.pose.H.dtype)
+    T[:, 0:3, 0:3] = np.eye(3)
+    T[:, 3:6, 3:6] = loads.pose.H
+    R_blade = np.einsum("nji,nj->ni", T, L - L_fb)
+    F = (R @ loads.external_force[:, :, None])[:, :, 0]
+    M_P = loads.external_moment + cross(loads.pose.tip, loads.external_force)
+    M = (R @ M_P[:, :, None])[:, :, 0]
+    Q = np.einsum("nij,ni->nj", V, F) + np.einsum("nij,ni->nj", motion.W, M)
+    return R_blade, Q
+
+
+def _body_rows(model: SimulationModel, z: Array, zd: Array, zdd: Array) -> Array:
+    """Return the body's own generalized forces plus the anti-torque's, (n, 4)."""
+    motion = body_motion(model.body, z, zd, zdd)
+    Q = body_loads(model.body, motion, z, zd)
+    torque = np.array([0.0, 0.0, -model.steady_torque])
+    return np.asarray(Q + np.einsum("nij,i->nj", motion.W, torque))
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    """One instantaneous state: blade (nb, 6) and all four body coordinates."""
+
+    q: Array
+    qd: Array
+    qdd: Array
+    z: Array
+    zd: Array
+    zdd: Array
+
+
+def derivatives(
+    model: SimulationModel,
+    psi: float,
+    s: State,
+    flex: Flexbeams,
+    kinds: Sequence[str],
+) -> tuple[Array, Array]:
+    """Return the residual ``r`` (N,) and its derivatives along ``kinds`` (N, sum of sizes).
+
+    ``kinds`` pairs a blade kind with a body kind (``("qdd", "zdd")``: the columns are
+    the accelerations in state order). Complex-step rows per blade: the base state,
+    then one row per local direction of the blade's own coordinates and the body's.
+    """
+    nb, nz = model.n_blades, len(model.body_dofs)
+    N = 6 * nb + nz
+    active = model.body.active
+    # local directions: (kind, index within the kind's vector, global column)
+    directions: list[list[tuple[str, int, int]]] = [[] for _ in range(nb)]
+    body_dirs: list[tuple[str, int, int]] = []
+    col = 0
+    for kind in kinds:
+        if kind in _BLADE_KINDS:
+            for k in range(nb):
+                directions[k] += [(kind, i, col + 6 * k + i) for i in range(6)]
+            col += 6 * nb
+        else:
+            for j, i in enumerate(active):
+                dirs = (kind, int(i), col + j)
+                body_dirs.append(dirs)
+                for k in range(nb):
+                    directions[k].append(dirs)
+            col += nz
+    r = np.zeros(N)
+    D = np.zeros((N, col))
+    L_fb = flex.loads
+    KT = [flex.stiffness[k] @ t_matrix(s.q[k]) for k in range(nb)]
+    groups: dict[int, list[int]] = {}
+    for k, rotor in enumerate(model.rotors):
+        groups.setdefault(id(rotor), []).append(k)
+    for members in groups.values():
+        batches = []
+        for k in members:
+            n = 1 + len(directions[k])
+            rows = {
+                "q": np.tile(s.q[k].astype(complex), (n, 1)),
+                "qd": np.tile(s.qd[k].astype(complex), (n, 1)),
+                "qdd": np.tile(s.qdd[k].astype(complex), (n, 1)),
+                "z": np.tile(s.z.astype(complex), (n, 1)),
+                "zd": np.tile(s.zd.astype(complex), (n, 1)),
+                "zdd": np.tile(s.zdd.astype(complex), (n, 1)),
+            }
+            for row, (kind, i, _) in enumerate(directions[k], start=1):
+                rows[kind][row, i] += 1j * _H
+            fb_rows = L_fb[k] + (rows["q"] - s.q[k]) @ KT[k].T
+            batches.append((rows, fb_rows, np.full(n, psi + model.azimuths[k])))
+        st = {key: np.concatenate([b[0][key] for b in batches]) for key in batches[0][0]}
+        R_b, Q_b = _rows(
+            model, model.rotors[members[0]], np.concatenate([b[2] for b in batches]),
+            st["q"], st["qd"], st["qdd"], st["z"], st["zd"], st["zdd"],
+            np.concatenate([b[1] for b in batches]),
+        )  # fmt: skip
+        start = 0
+        for k in members:
+            n = 1 + len(directions[k])
+            Rk, Qk = R_b[start : start + n], Q_b[start : start + n, active]
+            start += n
+            cols = [c for _, _, c in directions[k]]
+            r[6 * k : 6 * k + 6] = Rk[0].real
+            D[6 * k : 6 * k + 6, cols] = Rk[1:].imag.T / _H
+            r[6 * nb :] += Qk[0].real
+            D[6 * nb :, cols] += Qk[1:].imag.T / _H
+    if nz:
+        n = 1 + len(body_dirs)
+        rows = {key: np.tile(getattr(s, key).astype(complex), (n, 1)) for key in ("z", "zd", "zdd")}
+        for row, (kind, i, _) in enumerate(body_dirs, start=1):
+            rows[kind][row, i] += 1j * _H
+        Qo = _body_rows(model, rows["z"], rows["zd"], rows["zdd"])[:, active]
+        cols = [c for _, _, c in body_dirs]
+        r[6 * nb :] += Qo[0].real
+        D[6 * nb :, cols] += Qo[1:].imag.T / _H
+    return r, D
+
+
+def t_matrix(q: Array) -> Array:
+    """Return ``T = diag(I, H)``: coordinate rates to ``(dr_P, dphi)`` (6, 6)."""
+    T = np.eye(6)
+    T[3:, 3:] = angular_velocity_matrix(*q[ROTATION])
+    return T
+
+
+def make_state(
+    model: SimulationModel,
+    q: Array,
+    qd: Array,
+    z: Array | None,
+    zd: Array | None,
+    qdd: Array | None = None,
+    zdd: Array | None = None,
+) -> State:
+    nb = model.n_blades
+    zeros4 = np.zeros(4)
+
+    def blade(x: Array | None) -> Array:
+        return np.zeros((nb, 6)) if x is None else np.asarray(x, dtype=float).reshape(nb, 6)
+
+    def body(x: Array | None) -> Array:
+        return zeros4.copy() if x is None else np.asarray(x, dtype=float).reshape(4)
+
+    return State(blade(q), blade(qd), blade(qdd), body(z), body(zd), body(zdd))
+
+
+@dataclass(frozen=True, slots=True)
+class Flexbeams:
+    """The flexbeam solutions of all simulated blades at one pose, and their loads."""
+
+    solutions: tuple[FlexbeamSolution, ...]
+    loads: Array  #: (nb, 6) (F, M) of each blade on its flexbeam at the requested pose
+    stiffness: Array  #: (nb, 6, 6) exact tip stiffness
+
+
+def flexbeams_at_pose(
+    model: SimulationModel, q: Array, solutions: Sequence[FlexbeamSolution]
+) -> Flexbeams:
+    """Return the loads at the poses ``q`` from solutions at (nearly) those poses.
+
+    A converged solution holds the tip within the solver tolerance of the pose, not at
+    it; the tangent carries its loads the rest of the way, ``L + K e`` with ``e`` the
+    pose error (error ``O(e^2)``, round-off). Without it the loads would jitter at the
+    tolerance with the warm start, and the integrator's Newton iteration, which needs a
+    smooth right-hand side, with them.
+    """
+    loads = np.empty((len(solutions), 6))
+    stiffness = np.empty((len(solutions), 6, 6))
+    for k, fb in enumerate(solutions):
+        K = tip_stiffness(fb)
+        C = rotation_from_angles(*q[k, ROTATION])
+        phi = vector_from_rotation(C @ fb.tip_rotation.T)
+        e = np.r_[q[k, TRANSLATION] - fb.tip_displacement, phi]
+        loads[k] = np.r_[fb.tip_force, fb.tip_moment] + K @ e
+        stiffness[k] = K
+    return Flexbeams(tuple(solutions), loads, stiffness)
+
+
+def solve_flexbeams(
+    model: SimulationModel, q: Array, guesses: Sequence[FlexbeamSolution | None]
+) -> Flexbeams:
+    """Return each blade's flexbeam equilibrium at its tip pose (warm-started)."""
+    cfg = model.rotor.cfg
+    solutions = tuple(
+        solve_tip_pose(
+            rotor.flexbeam,
+            q[k, TRANSLATION],
+            rotation_from_angles(*q[k, ROTATION]),
+            guess=guesses[k],
+            steps=cfg.solver.flexbeam_steps,
+            tol=FLEXBEAM_TOL,
+            max_iter=cfg.solver.max_iterations,
+        )
+        for k, rotor in enumerate(model.rotors)
+    )
+    return flexbeams_at_pose(model, q, solutions)
+
+
+def _given_or_solved(
+    model: SimulationModel, q: Array, given: Sequence[FlexbeamSolution] | None
+) -> Flexbeams:
+    if given is None:
+        return solve_flexbeams(model, q, [model.equilibrium.flexbeam] * model.n_blades)
+    return flexbeams_at_pose(model, q, given)
+
+
+def residual(
+    model: SimulationModel,
+    psi: float,
+    q: Array,
+    qd: Array,
+    qdd: Array,
+    z: Array | None = None,
+    zd: Array | None = None,
+    zdd: Array | None = None,
+    flexbeams: Sequence[FlexbeamSolution] | None = None,
+) -> Array:
+    """Return the nonlinear residual of the simulated blades and body at one state.
+
+    Parameters
+    ----------
+    model
+        The simulation model.
+    psi
+        Azimuth of blade 1 [rad].
+    q, qd, qdd
+        Coordinates, rates and accelerations of the simulated blades, (n_blades, 6)
+        [m, rad; /s; /s^2].
+    z, zd, zdd
+        All four body coordinates, rates and accelerations (4,); default zero.
+    flexbeams
+        Flexbeam solutions at ``q`` (solved here when ``None``).
+
+    Returns
+    -------
+    ndarray, shape (size,)
+        Blade rows ``T^T (L_b - L_fb)`` [N, N m], blade-major, then the active body
+        rows [N, N m]: the same residual as
+        :func:`bearingless.coupled.equations_of_motion` (zero on a trajectory).
+    """
+    s = make_state(model, q, qd, z, zd, qdd, zdd)
+    return derivatives(model, psi, s, _given_or_solved(model, s.q, flexbeams), ())[0]
+
+
+def mass_matrix(
+    model: SimulationModel,
+    psi: float,
+    q: Array,
+    z: Array | None = None,
+) -> Array:
+    """Return the mass matrix ``M = -dR/d(accelerations)`` at a configuration.
+
+    Parameters
+    ----------
+    model
+        The simulation model.
+    psi
+        Azimuth of blade 1 [rad].
+    q
+        Blade coordinates (n_blades, 6) [m, rad].
+    z
+        Body coordinates (4,) [m, rad]; default zero.
+
+    Returns
+    -------
+    ndarray, shape (size, size)
+        Symmetric positive definite [kg, kg m, kg m^2], coordinates
+        :attr:`SimulationModel.dofs`; exact (the residual is linear in the
+        accelerations and the complex step differentiates it to round-off).
+    """
+    s = make_state(model, q, np.zeros_like(np.asarray(q)), z, None)
+    nb = model.n_blades
+    flex = Flexbeams((), np.zeros((nb, 6)), np.zeros((nb, 6, 6)))  # M is free of them
+    return -derivatives(model, psi, s, flex, ("qdd", "zdd"))[1]
+
+
+def accelerations(
+    model: SimulationModel,
+    psi: float,
+    q: Array,
+    qd: Array,
+    z: Array | None = None,
+    zd: Array | None = None,
+    flexbeams: Sequence[FlexbeamSolution] | None = None,
+) -> tuple[Array, Array]:
+    r"""Return the accelerations that make the residual vanish.
+
+    Parameters
+    ----------
+    model
+        The simulation model.
+    psi
+        Azimuth of blade 1 [rad].
+    q, qd
+        Blade coordinates and rates (n_blades, 6) [m, rad; /s].
+    z, zd
+        Body coordinates and rates (4,); default zero.
+    flexbeams
+        Flexbeam solutions at ``q`` (solved here when ``None``).
+
+    Returns
+    -------
+    qdd, zdd
+        Blade accelerations (n_blades, 6) [m/s^2, rad/s^2] and body accelerations (4,),
+        zero for suppressed coordinates.
+
+    Notes
+    -----
+    .. math:: \ddot x = M^{-1} r(q, \dot q, 0), \qquad M = -\partial R/\partial\ddot x.
+    """
+    s = make_state(model, q, qd, z, zd)
+    r, A = derivatives(model, psi, s, _given_or_solved(model, s.q, flexbeams), ("qdd", "zdd"))
+    x = np.linalg.solve(A, -r)
+    zdd = np.zeros(4)
+    zdd[model.body.active] = x[6 * model.n_blades :]
+    return x[: 6 * model.n_blades].reshape(model.n_blades, 6), zdd

@@ -1,0 +1,954 @@
+r"""Nonlinear time-domain simulation of the rotor (and body) in the rotating frame.
+
+The independent check of every eigenvalue (``docs/simulation.md``): the exact nonlinear
+equations of motion of :func:`bearingless.coupled.equations_of_motion`, each of the
+``b`` blades in its own rotating-frame coordinates (no multiblade transform, no
+linearization), integrated from a disturbed equilibrium.
+
+* Blade ``k`` sits at :math:`\psi_k = \psi + 2\pi(k-1)/b`; the azimuth :math:`\psi =
+  \psi_0 + \Omega t` is a parameter of the equations, not a coordinate. Its coordinates
+  are ``(u, v, w, zeta, beta, theta)`` of [H79] "Generalized Forces".
+* The flexbeam is the massless nonlinear element of the model: at every evaluation, its
+  exact static equilibrium for the blade's tip pose
+  (:func:`bearingless.flexbeam.solve_tip_pose`), warm-started from the last one.
+* Control systems, lag dampers, quasi-steady aerodynamics with the inflow and the
+  control input frozen at their equilibrium values ([H79]), fuselage and landing gear,
+  gravity: the loads of :func:`bearingless.equilibrium.blade_loads` and
+  :mod:`bearingless.fuselage` at the instantaneous state.
+* The hub-fixed case simulates one blade on a hub turning at ``Omega`` (the blades do
+  not interact); the coupled cases all ``b`` blades with the active body coordinates.
+
+The residual is linear in the accelerations, :math:`R = A(q)\,\ddot x + r(q, \dot q)`,
+:math:`A = -M`, so that
+
+.. math:: \ddot x = -A^{-1} r(q, \dot q),
+
+with :math:`A` and :math:`r` from one batched complex-step evaluation of the loads (a
+row per acceleration direction; the flexbeam, which does not depend on the
+accelerations, is solved once per evaluation). The Jacobian of the first-order system
+is exact in the same way (complex-step rows in the coordinates and rates, the exact
+flexbeam tangent :math:`K_{tip}`).
+
+Stiffness. The blades' translations on the flexbeam are modes at 13-80 per rev,
+lightly damped, while the modes of interest lie below 3 per rev. The state is
+integrated in coordinates that separate the two (the invariant subspaces of the
+linearization at the start, :func:`_separated_coordinates`): the error control holds
+the slow subspace to ``rtol`` and leaves the fast one to the L-stable Radau IIA
+method, whose steps then follow the slow motion while the flexbeam translations follow
+it quasi-statically. The start is put on the slow manifold (the fast modal
+coordinates at rest, Machenhauer's nonlinear normal-mode initialization), so that the
+disturbance does not excite the flexbeam translation modes at second order.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import scipy.integrate
+import scipy.linalg
+from numpy.typing import NDArray
+
+from ._simulate_model import (
+    Flexbeams,
+    SimulationModel,
+    State,
+    accelerations,
+    derivatives,
+    flexbeams_at_pose,
+    mass_matrix,
+    residual,
+    simulation_model,
+    solve_flexbeams,
+    t_matrix,
+)
+from .blade import BLADE_DOFS, ROTATION, TRANSLATION, blade_pose
+from .equilibrium import RotorModel
+from .errors import BearinglessError, ConvergenceError
+from .flexbeam import FlexbeamSolution
+from .frames import cross
+from .fuselage import BODY_DOFS
+from .multiblade import (
+    inverse_multiblade_matrix,
+    multiblade_derivatives,
+    multiblade_names,
+    rotating_names,
+)
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .modes import Modes
+    from .sysid import Identification
+
+__all__ = [
+    "Disturbance",
+    "Simulation",
+    "SimulationModel",
+    "accelerations",
+    "flexbeam_strain_energy",
+    "jacobi_integral",
+    "mass_matrix",
+    "mode_disturbance",
+    "rate_disturbance",
+    "residual",
+    "simulate",
+    "simulation_model",
+]
+
+Array = NDArray[Any]
+logger = logging.getLogger(__name__)
+
+_E3 = np.array([0.0, 0.0, 1.0])
+_ANGLE_NAMES = ("zeta", "beta", "theta", "roll", "pitch")
+#: Absolute tolerance of the fast (flexbeam translation) subspace, relative to the
+#: disturbance: their free oscillation is removed at the start and below this level
+#: their quasi-static part matters to the slow motion only at second order.
+FAST_TOLERANCE = 1e-4
+#: Gauss-Legendre points of the strain-energy path integral (exact for a polynomial
+#: integrand of degree 11; the integrand is smooth over a small pose change).
+_ENERGY_POINTS = 6
+
+
+# --------------------------------------------------------------------------- disturbances
+
+
+@dataclass(frozen=True, slots=True)
+class Disturbance:
+    """Initial departure from the equilibrium (rotating frame, all simulated blades)."""
+
+    q: Array  #: blade coordinates minus their equilibrium values (n_blades, 6) [m, rad]
+    qd: Array  #: blade rates (n_blades, 6) [m/s, rad/s]
+    z: Array  #: body coordinates, all four (4,) [m, rad]
+    zd: Array  #: body rates (4,) [m/s, rad/s]
+    description: str  #: what was disturbed, for reports
+    psi0: float = 0.0  #: azimuth of blade 1 at t = 0 [rad]
+
+
+def _is_angle(name: str) -> bool:
+    return name.split("_")[0].split("[")[0] in _ANGLE_NAMES
+
+
+def _fixed_frame_to_rotating(
+    model: SimulationModel, x: Array, xd: Array, names: Sequence[str], psi0: float
+) -> tuple[Array, Array, Array, Array]:
+    """Map fixed-frame (multiblade + body) displacement and rate to rotating blades."""
+    b, nb = model.blades, model.n_blades
+    mb = multiblade_names(BLADE_DOFS, b)
+    if nb != b or tuple(names[: len(mb)]) != mb:
+        raise ValueError(
+            f"mode coordinates {tuple(names[:4])}...: expected multiblade names "
+            f"{mb[:4]}... of a {b}-bladed coupled model (analysis.case = {model.case!r})"
+        )
+    T, dT, _ = multiblade_derivatives(psi0, b, 6)
+    Omega = model.rotor_speed
+    q = (T @ x[: 6 * b]).reshape(b, 6)
+    qd = (T @ xd[: 6 * b] + Omega * dT @ x[: 6 * b]).reshape(b, 6)
+    z, zd = np.zeros(4), np.zeros(4)
+    for name, xi, xdi in zip(names[6 * b :], x[6 * b :], xd[6 * b :], strict=True):
+        z[BODY_DOFS.index(name)], zd[BODY_DOFS.index(name)] = xi, xdi
+    return q, qd, z, zd
+
+
+def mode_disturbance(
+    model: SimulationModel,
+    modes: Modes,
+    mode: int | str,
+    amplitude: float,
+    *,
+    psi0: float = 0.0,
+) -> Disturbance:
+    r"""Return the initial state of one mode of the eigen-analysis, at a given amplitude.
+
+    Parameters
+    ----------
+    model
+        The simulation model.
+    modes
+        Modes of the same configuration (``analyze(cfg).modes``): rotating-frame blade
+        coordinates (hub fixed) or multiblade and body coordinates (coupled; also the
+        dominant-harmonic vectors of a Floquet analysis).
+    mode
+        Index into ``modes`` or a label (``"lag"``, ``"regressing lag"``).
+    amplitude
+        Largest angle of the mode's displacement vector, blade (in the frame of the
+        modes) or body [rad].
+    psi0
+        Azimuth of blade 1 at ``t = 0`` [rad].
+
+    Returns
+    -------
+    Disturbance
+        :math:`x_0 = \mathrm{Re}(a v)`, :math:`\dot x_0 = \mathrm{Re}(a s v)`, mapped to
+        the rotating blades by :math:`q = T(\psi_0) x`, :math:`\dot q = T\dot x + \Omega
+        T' x` (:func:`bearingless.multiblade.multiblade_derivatives`) for fixed-frame
+        modes: the start of the linear system's free motion in that mode alone.
+
+    Raises
+    ------
+    ValueError
+        An unknown label, an index out of range, or modes of another kind of model.
+    """
+    labels = modes.labels
+    if isinstance(mode, str):
+        if mode not in labels:
+            raise ValueError(f"mode {mode!r}: not a mode label; expected one of {list(labels)}")
+        j = labels.index(mode)
+    else:
+        j = int(mode)
+        if not -len(labels) <= j < len(labels):
+            raise ValueError(f"mode = {j}: out of range for {len(labels)} modes")
+    names = modes.dof_names
+    v = modes.vectors[:, j]
+    s = complex(modes.eigenvalues[j])
+    if len({id(rotor) for rotor in model.rotors}) > 1:
+        q, qd, z, zd = _floquet_start(model, s, amplitude, psi0)
+    else:
+        peak = max((abs(v[i]) for i, n in enumerate(names) if _is_angle(n)), default=0.0)
+        a = amplitude / (peak or float(np.max(np.abs(v))))
+        x, xd = (a * v).real, (a * s * v).real
+        if tuple(names) == BLADE_DOFS:
+            if model.n_blades != 1:
+                raise ValueError(
+                    f"modes of one blade (coordinates {BLADE_DOFS}) for a model of "
+                    f"{model.n_blades} blades: use the modes of analysis.case = {model.case!r}"
+                )
+            q, qd, z, zd = x[None, :], xd[None, :], np.zeros(4), np.zeros(4)
+        else:
+            q, qd, z, zd = _fixed_frame_to_rotating(model, x, xd, names, psi0)
+    label = labels[j]
+    return Disturbance(
+        q=q,
+        qd=qd,
+        z=z,
+        zd=zd,
+        description=f"mode {label!r}, amplitude {amplitude:g} rad",
+        psi0=psi0,
+    )
+
+
+def _periodic_system(model: SimulationModel, psi0: float) -> Callable[[float], Array]:
+    """Return ``t -> J(t)``, the state matrix of the linearization about the equilibrium.
+
+    The loads depend on the azimuth through ``R3(psi_k)`` only, so that ``M, C, K`` are
+    trigonometric polynomials of degree 2 in ``psi`` (:mod:`bearingless.coupled`): eight
+    samples give them exactly, and ``J = [[0, I], [-M^-1 K, -M^-1 C]]`` follows.
+    """
+    f = _Integrand(model, psi0)
+    N = model.size
+    n_psi = 8
+    eq_state = State(f.q_eq, np.zeros_like(f.q_eq), np.zeros_like(f.q_eq), *np.zeros((3, 4)))
+    samples = []
+    for psi in 2.0 * np.pi * np.arange(n_psi) / n_psi:
+        _, A = derivatives(model, psi, eq_state, f.flex, ("qdd", "zdd"))
+        _, KC = derivatives(model, psi, eq_state, f.flex, ("q", "z", "qd", "zd"))
+        samples.append(np.concatenate([A, KC], axis=1))
+    coef = np.fft.rfft(np.array(samples), axis=0) / n_psi
+    harmonics = np.arange(coef.shape[0])
+    weight = np.where((harmonics == 0) | (harmonics == n_psi // 2), 1.0, 2.0)
+    Omega = model.rotor_speed
+
+    def J(t: float) -> Array:
+        AKC = np.einsum("h,hij->ij", weight * np.exp(1j * harmonics * (psi0 + Omega * t)), coef)
+        out = np.zeros((2 * N, 2 * N))
+        out[:N, N:] = np.eye(N)
+        out[N:] = -np.linalg.solve(AKC.real[:, :N], AKC.real[:, N:])
+        return out
+
+    return J
+
+
+def _floquet_start(
+    model: SimulationModel, s: complex, amplitude: float, psi0: float
+) -> tuple[Array, Array, Array, Array]:
+    r"""Return the state of a Floquet solution at ``t = 0`` for the exponent nearest ``s``.
+
+    The monodromy matrix :math:`\Phi(T)` of the linearization (DOP853, ``rtol =
+    1e-10``), its eigenvector for the multiplier nearest :math:`e^{sT}`, scaled so that
+    its largest fixed-frame angle is ``amplitude`` and real. A Floquet mode's
+    fixed-frame vector (one harmonic of the periodic solution) would excite the other
+    modes through the harmonics it leaves out; this start excites the one mode alone.
+    """
+    J = _periodic_system(model, psi0)
+    n = 2 * model.size
+    period = 2.0 * np.pi / model.rotor_speed
+    sol = scipy.integrate.solve_ivp(
+        lambda t, x: (J(t) @ x.reshape(n, n)).ravel(), (0.0, period), np.eye(n).ravel(),
+        method="DOP853", rtol=1e-10, atol=1e-12,
+    )  # fmt: skip
+    if sol.status != 0:
+        raise ConvergenceError(f"monodromy matrix: {sol.message}")
+    mu, V = np.linalg.eig(sol.y[:, -1].reshape(n, n))
+    v = V[:, int(np.argmin(np.abs(mu - np.exp(s * period))))]
+    b, N = model.blades, model.size
+    fixed = np.r_[inverse_multiblade_matrix(psi0, b, 6) @ v[: 6 * b], v[6 * b : N]]
+    names = multiblade_names(BLADE_DOFS, b) + model.body_dofs
+    angles = [i for i, name in enumerate(names) if _is_angle(name)]
+    i_peak = angles[int(np.argmax(np.abs(fixed[angles])))]
+    x = (amplitude * v * abs(fixed[i_peak]) / fixed[i_peak] / abs(fixed[i_peak])).real
+    z, zd = np.zeros(4), np.zeros(4)
+    z[model.body.active], zd[model.body.active] = x[6 * b : N], x[N + 6 * b :]
+    return x[: 6 * b].reshape(b, 6), x[N : N + 6 * b].reshape(b, 6), z, zd
+
+
+def rate_disturbance(
+    model: SimulationModel, rates: Mapping[str, float], *, psi0: float = 0.0
+) -> Disturbance:
+    """Return an initial state at the equilibrium with given coordinate rates.
+
+    Parameters
+    ----------
+    model
+        The simulation model.
+    rates
+        Rate per coordinate [m/s, rad/s]: rotating blade coordinates (``"zeta[2]"``;
+        ``"zeta"`` for the single hub-fixed blade), multiblade coordinates
+        (``"zeta_1c"``: mapped to the blades at ``psi0``) or body coordinates
+        (``"roll"``).
+    psi0
+        Azimuth of blade 1 at ``t = 0`` [rad].
+
+    Returns
+    -------
+    Disturbance
+        Zero displacement, the given rates.
+
+    Raises
+    ------
+    ValueError
+        An unknown coordinate name (the message lists the valid ones).
+    """
+    nb, b = model.n_blades, model.blades
+    qd, zd = np.zeros((nb, 6)), np.zeros(4)
+    rotating = model.dofs[: 6 * nb]
+    mb = multiblade_names(BLADE_DOFS, b) if nb == b else ()
+    x_fixed = np.zeros(6 * b)
+    for name, value in rates.items():
+        if name in rotating:
+            i = rotating.index(name)
+            qd[i // 6, i % 6] += value
+        elif nb == 1 and name in rotating_names(BLADE_DOFS, 1):
+            qd[0, rotating_names(BLADE_DOFS, 1).index(name)] += value
+        elif name in mb:
+            x_fixed[mb.index(name)] += value
+        elif name in model.body_dofs:
+            zd[BODY_DOFS.index(name)] += value
+        else:
+            valid = list(rotating) + list(mb) + list(model.body_dofs)
+            raise ValueError(f"coordinate {name!r}: unknown; expected one of {valid}")
+    if nb == b:
+        qd += (multiblade_derivatives(psi0, b, 6)[0] @ x_fixed).reshape(b, 6)
+    text = ", ".join(f"d({n})/dt = {v:g}" for n, v in rates.items())
+    return Disturbance(
+        q=np.zeros((nb, 6)), qd=qd, z=np.zeros(4), zd=zd, description=text, psi0=psi0
+    )
+
+
+# --------------------------------------------------------------------------- integration
+
+
+class _Integrand:
+    """Right-hand side and Jacobian of ``y' = f(t, y)``, ``y = (q - q_eq, z, qd, zd)``.
+
+    The blade coordinates are integrated as departures from the equilibrium, so the
+    tolerances refer to the motion, not to the static deflection. The flexbeam
+    solutions of the last pose are kept: a Jacobian at an evaluated point reuses them,
+    every new pose starts its Newton iteration from them.
+    """
+
+    def __init__(self, model: SimulationModel, psi0: float) -> None:
+        self.model = model
+        self.psi0 = psi0
+        self.nb = model.n_blades
+        self.N = model.size
+        self.q_eq = np.tile(model.equilibrium.q, (self.nb, 1))
+        self.flex = flexbeams_at_pose(model, self.q_eq, (model.equilibrium.flexbeam,) * self.nb)
+        self._pose_key = self.q_eq.tobytes()
+        self._accel_key = b""
+        self._accel: tuple[Array, Array] = (np.zeros(0), np.zeros((0, 0)))
+        self.flexbeam_solves = 0
+
+    def unpack(self, y: Array) -> tuple[Array, Array, Array, Array]:
+        nb, N, active = self.nb, self.N, self.model.body.active
+        q = self.q_eq + y[: 6 * nb].reshape(nb, 6)
+        qd = y[N : N + 6 * nb].reshape(nb, 6)
+        z, zd = np.zeros(4), np.zeros(4)
+        z[active] = y[6 * nb : N]
+        zd[active] = y[N + 6 * nb : 2 * N]
+        return q, qd, z, zd
+
+    def flexbeams(self, q: Array) -> Flexbeams:
+        key = q.tobytes()
+        if key != self._pose_key:
+            self.flex = solve_flexbeams(self.model, q, self.flex.solutions)
+            self._pose_key = key
+            self.flexbeam_solves += self.nb
+        return self.flex
+
+    def accelerations(self, t: float, y: Array) -> tuple[Array, Array]:
+        """Return the accelerations (N,) and ``A = dR/d(accelerations)`` at ``(t, y)``."""
+        key = y.tobytes() + np.float64(t).tobytes()
+        if key != self._accel_key:
+            q, qd, z, zd = self.unpack(y)
+            s = State(q, qd, np.zeros_like(q), z, zd, np.zeros(4))
+            psi = self.psi0 + self.model.rotor_speed * t
+            r, A = derivatives(self.model, psi, s, self.flexbeams(q), ("qdd", "zdd"))
+            self._accel = (np.linalg.solve(A, -r), A)
+            self._accel_key = key
+        return self._accel
+
+    def fun(self, t: float, y: Array) -> Array:
+        x, _ = self.accelerations(t, y)
+        return np.concatenate([y[self.N :], x])
+
+    def jac(self, t: float, y: Array) -> Array:
+        nb, N = self.nb, self.N
+        q, qd, z, zd = self.unpack(y)
+        x, A = self.accelerations(t, y)
+        zdd = np.zeros(4)
+        zdd[self.model.body.active] = x[6 * nb :]
+        s = State(q, qd, x[: 6 * nb].reshape(nb, 6), z, zd, zdd)
+        psi = self.psi0 + self.model.rotor_speed * t
+        _, KC = derivatives(self.model, psi, s, self.flexbeams(q), ("q", "z", "qd", "zd"))
+        J = np.zeros((2 * N, 2 * N))
+        J[:N, N:] = np.eye(N)
+        J[N:] = -np.linalg.solve(A, KC)
+        return J
+
+
+@dataclass(frozen=True, slots=True)
+class _Coordinates:
+    """Coordinates ``c`` of the state, ``y = diag(unit) V c``, slow block first."""
+
+    unit: Array  #: (2N,) scale of each state [m, rad, m/s, rad/s]
+    V: Array  #: (2N, 2N) basis of the slow and the fast invariant subspace
+    V_inv: Array  #: its inverse
+    n_slow: int  #: dimension of the slow subspace
+    fast_block: Array  #: the fast block of V^-1 J V (its linear dynamics)
+    cutoff: float  #: smallest |eigenvalue| counted as fast [rad/s] (inf: none)
+
+    def to_state(self, c: Array) -> Array:
+        return np.asarray(self.unit * (self.V @ c))
+
+    def from_state(self, y: Array) -> Array:
+        return np.asarray(self.V_inv @ (y / self.unit))
+
+
+def _separated_coordinates(model: SimulationModel, J: Array, unit: Array) -> _Coordinates:
+    """Return coordinates separating the flexbeam translation modes from the rest.
+
+    The fast modes are those whose weighted displacement is mostly blade translation
+    ``u, v, w`` (over ``l``; angles in rad, body translations over ``R``), and every
+    mode at least as fast as the slowest of them. An ordered real Schur form of the
+    scaled Jacobian, block-diagonalized by a Sylvester equation (the two spectra are
+    well apart), gives the two invariant subspaces.
+    """
+    n = J.shape[0]
+    N = n // 2
+    Js = J * unit[None, :] / unit[:, None]
+    lam, vec = np.linalg.eig(Js)
+    blade_translation = np.zeros(N, dtype=bool)
+    for k in range(model.n_blades):
+        blade_translation[6 * k : 6 * k + 3] = True
+    content = np.abs(vec[:N]) ** 2
+    share = content[blade_translation].sum(0) / content.sum(0)
+    fast_modes = share > 0.5
+    cutoff = float(np.min(np.abs(lam[fast_modes]), initial=np.inf)) * (1.0 - 1e-9)
+    T, Q, n_slow = scipy.linalg.schur(Js, output="real", sort=lambda x, y: np.hypot(x, y) < cutoff)
+    V = Q.copy()
+    V_inv = Q.T.copy()
+    fast_block = T[n_slow:, n_slow:]
+    if 0 < n_slow < n:
+        X = scipy.linalg.solve_sylvester(T[:n_slow, :n_slow], -fast_block, -T[:n_slow, n_slow:])
+        V[:, n_slow:] += Q[:, :n_slow] @ X
+        V_inv[:n_slow] -= X @ Q[:, n_slow:].T
+    return _Coordinates(unit, V, V_inv, int(n_slow), fast_block, cutoff)
+
+
+def _on_slow_manifold(
+    fun: Callable[[float, Array], Array], coords: _Coordinates, y0: Array
+) -> Array:
+    r"""Return ``y0`` with its fast modal coordinates at rest (``dc_fast/dt = 0``).
+
+    Machenhauer's nonlinear normal-mode initialization (Machenhauer, "On the dynamics
+    of gravity oscillations in a shallow water model, with applications to normal mode
+    initialization", Beitr. Phys. Atmos. 50, 1977): Newton-like iterations
+    :math:`c_f \leftarrow c_f - T_{ff}^{-1}\dot c_f` with the fast block of the
+    linearization. The slow coordinates are kept; ``c`` is in units of the
+    disturbance, so the iterations stop at a change of 1e-13.
+    """
+    c = coords.from_state(y0)
+    k = coords.n_slow
+    if k == c.size:
+        return y0
+    for _ in range(8):
+        cdot = coords.from_state(fun(0.0, coords.to_state(c)))
+        step = np.linalg.solve(coords.fast_block, cdot[k:])
+        c[k:] -= step
+        if np.max(np.abs(step)) < 1e-13:
+            break
+    return coords.to_state(c)
+
+
+def _motion_scale(model: SimulationModel, d: Disturbance) -> float:
+    """Return the disturbance as one angle [rad]: translations over l or R, rates over Omega."""
+    Omega = model.rotor_speed
+    length, radius = model.rotor.flexbeam.length, model.rotor.blade.radius
+    parts = [
+        np.abs(d.q[:, ROTATION]).ravel(),
+        np.abs(d.qd[:, ROTATION]).ravel() / Omega,
+        np.abs(d.q[:, TRANSLATION]).ravel() / length,
+        np.abs(d.qd[:, TRANSLATION]).ravel() / (Omega * length),
+        np.abs(d.z[2:]),
+        np.abs(d.zd[2:]) / Omega,
+        np.abs(d.z[:2]) / radius,
+        np.abs(d.zd[:2]) / (Omega * radius),
+    ]
+    return float(max(np.max(p, initial=0.0) for p in parts))
+
+
+def simulate(
+    model: SimulationModel,
+    disturbance: Disturbance,
+    revolutions: float,
+    *,
+    samples_per_revolution: int = 32,
+    rtol: float = 1e-6,
+    method: str = "Radau",
+) -> Simulation:
+    r"""Integrate the nonlinear equations of motion from the disturbed equilibrium.
+
+    Parameters
+    ----------
+    model
+        The simulation model (:func:`simulation_model`).
+    disturbance
+        Initial departure from the equilibrium (:func:`mode_disturbance`,
+        :func:`rate_disturbance`).
+    revolutions
+        Length of the simulation in rotor revolutions [-].
+    samples_per_revolution
+        Output samples per revolution (from the integrator's dense output) [-].
+    rtol
+        Relative tolerance of the integrator's local error control [-]; the absolute
+        tolerances follow from it and the size of the disturbance (Notes).
+    method
+        A stiff method of :func:`scipy.integrate.solve_ivp`: ``"Radau"`` (default),
+        ``"BDF"`` or ``"LSODA"``.
+
+    Returns
+    -------
+    Simulation
+        Time histories of all coordinates and the integrator's statistics.
+
+    Raises
+    ------
+    ConvergenceError
+        When the integrator fails or a flexbeam solve does not converge.
+    ValueError
+        A bad method, length or a disturbance of another model.
+
+    Notes
+    -----
+    Radau IIA (order 5, L-stable, stiffly accurate; Hairer & Wanner, *Solving Ordinary
+    Differential Equations II*, 1996, sec. IV.8) with the exact Jacobian. The state
+    is integrated in the coordinates of :func:`_separated_coordinates`, scaled so that
+    a unit is the disturbance size ``a`` (an angle: blade translations over the
+    flexbeam length ``l``, body translations over the rotor radius ``R``, rates over
+    ``Omega``): the absolute tolerance is ``rtol a`` on the slow subspace and
+    ``FAST_TOLERANCE a`` on the flexbeam translation modes, the relative tolerance
+    ``rtol`` on everything. Measured (docs/simulation.md): with the default
+    ``rtol = 1e-6`` the decay rate identified from 10 revolutions differs from its
+    converged value by about 1e-5 1/s, far below the 0.005 1/s of the eigenvalue
+    checks, at some 20 steps per revolution.
+
+    The initial state is ``disturbance`` put on the slow manifold
+    (:func:`_on_slow_manifold`): the flexbeam translations and their rates are moved
+    (by second-order amounts for a mode-shape disturbance, by first-order ones for a
+    rate given to a single coordinate) so that the translation modes start at rest.
+    """
+    if method not in ("Radau", "BDF", "LSODA"):
+        raise ValueError(f"method = {method!r}: expected 'Radau', 'BDF' or 'LSODA'")
+    if not revolutions > 0.0:
+        raise ValueError(f"revolutions = {revolutions!r}: must be > 0")
+    nb, N = model.n_blades, model.size
+    if disturbance.q.shape != (nb, 6) or disturbance.qd.shape != (nb, 6):
+        raise ValueError(
+            f"disturbance of {disturbance.q.shape[0]} blades for a model of {nb} blades"
+        )
+    Omega = model.rotor_speed
+    active = model.body.active
+    f = _Integrand(model, disturbance.psi0)
+    y0 = np.concatenate(
+        [disturbance.q.ravel(), disturbance.z[active], disturbance.qd.ravel(),
+         disturbance.zd[active]]
+    )  # fmt: skip
+    a = _motion_scale(model, disturbance) or 1e-6
+    length, radius = model.rotor.flexbeam.length, model.rotor.blade.radius
+    unit_q = np.r_[np.tile([length] * 3 + [1.0] * 3, nb), np.array([radius, radius, 1, 1])[active]]
+    unit = a * np.r_[unit_q, Omega * unit_q]
+    coords = _separated_coordinates(model, f.jac(0.0, np.zeros(2 * N)), unit)
+    k = coords.n_slow
+    y0 = _on_slow_manifold(f.fun, coords, y0)
+
+    def fun(t: float, c: Array) -> Array:
+        return coords.from_state(f.fun(t, coords.to_state(c)))
+
+    def jac(t: float, c: Array) -> Array:
+        J = f.jac(t, coords.to_state(c))
+        return np.asarray(coords.V_inv @ ((J * unit[None, :] / unit[:, None]) @ coords.V))
+
+    atol = np.r_[np.full(k, rtol), np.full(2 * N - k, max(rtol, FAST_TOLERANCE))]
+    period = 2.0 * np.pi / Omega
+    n_out = round(revolutions * samples_per_revolution)
+    t_eval = np.arange(n_out + 1) * period / samples_per_revolution
+    start = time.perf_counter()
+    sol = scipy.integrate.solve_ivp(
+        fun, (0.0, float(t_eval[-1])), coords.from_state(y0), method=method, t_eval=t_eval,
+        rtol=rtol, atol=atol, jac=jac,
+    )  # fmt: skip
+    seconds = time.perf_counter() - start
+    if sol.status != 0:
+        raise ConvergenceError(
+            f"simulation: {method} failed at t = {sol.t[-1] if sol.t.size else 0.0:.4g} s "
+            f"({disturbance.description}, rtol = {rtol:g}): {sol.message}"
+        )
+    Y = np.stack([coords.to_state(c) for c in sol.y.T])
+    n_t = Y.shape[0]
+    q = f.q_eq[None] + Y[:, : 6 * nb].reshape(n_t, nb, 6)
+    qd = Y[:, N : N + 6 * nb].reshape(n_t, nb, 6)
+    z, zd = np.zeros((n_t, 4)), np.zeros((n_t, 4))
+    z[:, active] = Y[:, 6 * nb : N]
+    zd[:, active] = Y[:, N + 6 * nb :]
+    logger.info(
+        "simulate: %g revolutions, %d evaluations, %d Jacobians, %d flexbeam solves, %.2f s",
+        revolutions, sol.nfev, sol.njev, f.flexbeam_solves, seconds,
+    )  # fmt: skip
+    return Simulation(
+        model=model,
+        disturbance=disturbance,
+        t=sol.t,
+        psi=disturbance.psi0 + Omega * sol.t,
+        q=q,
+        qd=qd,
+        z=z,
+        zd=zd,
+        rtol=rtol,
+        fast_cutoff=coords.cutoff,
+        method=method,
+        evaluations=int(sol.nfev),
+        jacobians=int(sol.njev),
+        decompositions=int(sol.nlu),
+        flexbeam_solves=f.flexbeam_solves,
+        seconds=seconds,
+    )
+
+
+# --------------------------------------------------------------------------- result
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Simulation:
+    """Time histories of a nonlinear simulation (rotating frame) and how they were got."""
+
+    model: SimulationModel  #: what was simulated
+    disturbance: Disturbance  #: the initial departure from the equilibrium
+    t: Array  #: (n,) time [s]
+    psi: Array  #: (n,) azimuth of blade 1 [rad]
+    q: Array  #: (n, n_blades, 6) blade coordinates [m, rad]
+    qd: Array  #: (n, n_blades, 6) blade rates [m/s, rad/s]
+    z: Array  #: (n, 4) all body coordinates (suppressed ones zero) [m, rad]
+    zd: Array  #: (n, 4) body rates [m/s, rad/s]
+    rtol: float  #: relative tolerance of the integrator [-]
+    fast_cutoff: float  #: slowest modal frequency left to the integrator's damping [rad/s]
+    method: str  #: the solve_ivp method
+    evaluations: int  #: right-hand-side evaluations [-]
+    jacobians: int  #: Jacobian evaluations [-]
+    decompositions: int  #: LU decompositions [-]
+    flexbeam_solves: int  #: flexbeam equilibria solved [-]
+    seconds: float  #: wall-clock time of the integration [s]
+
+    @property
+    def revolutions(self) -> Array:
+        """Time in rotor revolutions, ``Omega t / 2 pi`` [-]."""
+        return np.asarray(self.t * self.model.rotor_speed / (2.0 * np.pi))
+
+    def perturbation(self) -> Array:
+        """Return the blade coordinates minus their equilibrium values.
+
+        Returns
+        -------
+        ndarray, shape (n, n_blades, 6)
+            [m, rad].
+        """
+        return np.asarray(self.q - self.model.equilibrium.q)
+
+    def rotating_response(self) -> tuple[tuple[str, ...], Array]:
+        """Return the departure from the equilibrium in rotating-frame coordinates.
+
+        Returns
+        -------
+        names, Y
+            :attr:`SimulationModel.dofs` and ``Y`` of shape (len(names), n) [m, rad].
+        """
+        n = self.t.size
+        blades = self.perturbation().reshape(n, -1)
+        body = self.z[:, self.model.body.active]
+        return self.model.dofs, np.asarray(np.concatenate([blades, body], axis=1).T)
+
+    def fixed_frame_response(self) -> tuple[tuple[str, ...], Array]:
+        """Return the departure from the equilibrium in multiblade and body coordinates.
+
+        Returns
+        -------
+        names, Y
+            ``zeta_0, zeta_1c, ...`` (:func:`bearingless.multiblade.multiblade_names`)
+            then the active body coordinates; ``Y`` (len(names), n) [m, rad].
+
+        Raises
+        ------
+        BearinglessError
+            For the single hub-fixed blade (no multiblade coordinates).
+        """
+        b, nb = self.model.blades, self.model.n_blades
+        if nb != b:
+            raise BearinglessError(
+                f"multiblade coordinates need all {b} blades; this simulation has {nb} "
+                f"(analysis.case = {self.model.case!r})"
+            )
+        dq = self.perturbation().reshape(self.t.size, 6 * b)
+        X = np.stack(
+            [inverse_multiblade_matrix(p, b, 6) @ row for p, row in zip(self.psi, dq, strict=True)]
+        )
+        body = self.z[:, self.model.body.active]
+        names = multiblade_names(BLADE_DOFS, b) + self.model.body_dofs
+        return names, np.asarray(np.concatenate([X, body], axis=1).T)
+
+    def table(self) -> tuple[tuple[str, ...], list[list[float]]]:
+        """Return the time histories as a table (the CSV of ``bearingless simulate``).
+
+        Returns
+        -------
+        header, rows
+            Columns ``t [s], psi [rad]``, every blade coordinate (``zeta[1]``, ...,
+            absolute values including the equilibrium) [m, rad] and the active body
+            coordinates [m, rad]; one row per sample.
+        """
+        n = self.t.size
+        data = np.column_stack(
+            [self.t, self.psi, self.q.reshape(n, -1), self.z[:, self.model.body.active]]
+        )
+        return ("t", "psi", *self.model.dofs), data.tolist()
+
+    def plot(self, identification: Identification | None = None) -> Figure:
+        r"""Return a figure of the transient: lag, flap, pitch per blade, the body.
+
+        Parameters
+        ----------
+        identification
+            If given, its dominant coordinate with the identified damped sinusoid and
+            its envelope :math:`\pm|a| e^{-\sigma t}` in a last panel.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            A new figure (no pyplot state); ``fig.savefig("x.png")`` writes it.
+        """
+        from matplotlib.figure import Figure
+
+        dq = self.perturbation()
+        rev = self.revolutions
+        panels = [("zeta", "lag"), ("beta", "flap"), ("theta", "pitch")]
+        n_body = len(self.model.body_dofs)
+        rows = len(panels) + (1 if n_body else 0) + (1 if identification is not None else 0)
+        fig = Figure(figsize=(8.0, 1.9 * rows + 0.6), layout="constrained")
+        axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+        for ax, (dof, name) in zip(axes, panels, strict=False):
+            i = BLADE_DOFS.index(dof)
+            for k, number in enumerate(self.model.numbers):
+                ax.plot(rev, dq[:, k, i], lw=1.0, label=f"blade {number}")
+            ax.set_ylabel(f"{name} {dof}\n- equilibrium [rad]")
+        if self.model.n_blades > 1:
+            axes[0].legend(loc="upper right", fontsize="small", ncol=self.model.n_blades)
+        row = len(panels)
+        if n_body:
+            ax = axes[row]
+            for j, name in zip(self.model.body.active, self.model.body_dofs, strict=True):
+                unit = "m" if name in ("X", "Y") else "rad"
+                ax.plot(rev, self.z[:, j], lw=1.0, label=f"{name} [{unit}]")
+            ax.set_ylabel("body")
+            ax.legend(loc="upper right", fontsize="small", ncol=n_body)
+            row += 1
+        if identification is not None:
+            ax = axes[row]
+            c = identification.dominant_channel
+            y = identification.response[c]
+            fit = identification.fit
+            s = complex(fit.eigenvalues[0])
+            a = fit.amplitudes[c, 0]
+            tt = identification.t - fit.t0
+            rev_id = identification.t * self.model.rotor_speed / (2.0 * np.pi)
+            ax.plot(rev_id, y, lw=1.0, color="0.4", label="simulation")
+            ax.plot(rev_id, (a * np.exp(s * tt)).real, "--", lw=1.0, label="identified")
+            env = np.abs(a) * np.exp(s.real * tt)
+            ax.plot(rev_id, env, ":", color="C3", lw=1.0)
+            ax.plot(rev_id, -env, ":", color="C3", lw=1.0)
+            ax.set_ylabel(identification.channels[c])
+            ax.set_title(
+                f"identified sigma = {-s.real:.4g} 1/s, omega = {s.imag:.4g} rad/s "
+                f"({identification.frame} frame)",
+                fontsize="small",
+            )
+            ax.legend(loc="upper right", fontsize="small")
+        axes[-1].set_xlabel("revolutions")
+        fig.suptitle(self.disturbance.description, fontsize="medium")
+        return fig
+
+
+# --------------------------------------------------------------------------- energy
+
+
+def _control_potential(rotor: RotorModel, q: Array, control_input: float) -> Array:
+    """Return the potential energy of the pitch-control system (n,) [J] (theory.md sec. 8)."""
+    model, control = rotor.blade, rotor.control
+    zero = np.zeros_like(q)
+    blade_pitch = control_input if control.system == "none" else None
+    pose = blade_pose(model, q, zero, zero, blade_pitch)
+    V = np.zeros(q.shape[0])
+    if control.system == "torque_tube":
+        R0 = model.C_hub_root
+        Cr = np.einsum("ji,njk,kl->nil", R0, pose.C_el, R0)
+        vartheta = np.arctan(Cr[:, 2, 1] / Cr[:, 2, 2])
+        V += 0.5 * control.torque_tube_stiffness * (vartheta - control_input) ** 2
+    links = []
+    if control.system in ("pitch_link", "pitch_link_snubber"):
+        S = control.swashplate_point + control_input * _E3
+        links.append(
+            (S, control.pitch_arm_point, control.pitch_link_stiffness, control.pitch_link_length)
+        )
+    if control.system == "pitch_link_snubber":
+        links.append(
+            (control.snubber_ground_point, control.snubber_arm_point,
+             control.snubber_stiffness, control.snubber_length)
+        )  # fmt: skip
+    for ground, arm, k, d0 in links:
+        d = pose.tip + np.einsum("nij,j->ni", pose.C_hub_tip, arm) - ground
+        V += 0.5 * k * (np.linalg.norm(d, axis=1) - d0) ** 2
+    return V
+
+
+def flexbeam_strain_energy(model: SimulationModel, q: Array) -> Array:
+    r"""Return the flexbeam's strain energy relative to the equilibrium, per pose.
+
+    Parameters
+    ----------
+    model
+        The simulation model (blade 1's flexbeam).
+    q
+        Blade coordinates of blade 1, (n, 6) [m, rad].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        :math:`U(q) - U(q_{eq})` [J].
+
+    Notes
+    -----
+    The work of the blade's loads on the flexbeam tip along the straight path in
+    coordinate space from the equilibrium,
+
+    .. math:: U(q) - U(q_{eq}) = \int_0^1 L_{fb}(q_\lambda)\cdot T(q_\lambda)\,(q - q_{eq})
+              \,d\lambda, \qquad q_\lambda = q_{eq} + \lambda (q - q_{eq}),
+
+    by Gauss-Legendre quadrature on exact flexbeam solutions. The flexbeam is
+    hyperelastic, so the result does not depend on the path; its use in
+    :func:`jacobi_integral` tests that the discrete model keeps this property.
+    """
+    eq = model.equilibrium
+    nodes, weights = np.polynomial.legendre.leggauss(_ENERGY_POINTS)
+    lam, w = 0.5 * (nodes + 1.0), 0.5 * weights
+    solutions: tuple[FlexbeamSolution, ...] = (eq.flexbeam,)
+    one = SimulationModel(
+        rotors=model.rotors[:1], numbers=model.numbers[:1], azimuths=model.azimuths[:1],
+        blades=model.blades, body=model.body, equilibrium=eq,
+        steady_torque=model.steady_torque, case=model.case,
+    )  # fmt: skip
+    U = np.zeros(len(q))
+    for i, qi in enumerate(np.asarray(q, dtype=float)):
+        dq = qi - eq.q
+        for lj, wj in zip(lam, w, strict=True):
+            ql = (eq.q + lj * dq)[None, :]
+            flex = solve_flexbeams(one, ql, solutions)
+            solutions = flex.solutions
+            U[i] += wj * flex.loads[0] @ (t_matrix(ql[0]) @ dq)
+    return U
+
+
+def jacobi_integral(sim: Simulation) -> Array:
+    r"""Return the rotating-frame energy (Jacobi) integral of a hub-fixed blade simulation.
+
+    Parameters
+    ----------
+    sim
+        A simulation of the hub-fixed blade (no body coordinates).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        :math:`h = T_2 - T_0 + V_g + V_c + U_{fb}` [J] at each sample, relative to the
+        flexbeam's strain energy at the equilibrium.
+
+    Raises
+    ------
+    BearinglessError
+        For a simulation with body coordinates.
+
+    Notes
+    -----
+    In the frame turning at the constant :math:`\Omega` about ``n3`` the blade's
+    Lagrangian does not depend on time, so Jacobi's integral is constant when the forces
+    are conservative (vacuum, no lag damper; gravity along the shaft):
+
+    * :math:`T_2 = \tfrac12 m|\dot r_P|^2 + \dot r_P\cdot(\omega_r\times S) +
+      \tfrac12\omega_r\cdot J\omega_r`, the kinetic energy of the motion relative to
+      the hub frame (:math:`S = m\rho`, ``J`` about ``P``, hub components);
+    * :math:`T_0`, the same with :math:`\dot r_P \to \Omega n_3\times r_P`,
+      :math:`\omega_r \to \Omega n_3`: minus the centrifugal potential;
+    * :math:`V_g = -g\cdot(m r_P + S)`;
+    * :math:`V_c`, the control-system potentials of ``docs/theory.md`` section 8;
+    * :math:`U_{fb}`, the flexbeam's strain energy (:func:`flexbeam_strain_energy`).
+    """
+    model = sim.model
+    if model.body_dofs or model.n_blades != 1:
+        raise BearinglessError(
+            "jacobi_integral: the hub-fixed blade only (with a moving body the rotor "
+            "drive at constant Omega does work)"
+        )
+    rotor = model.rotor
+    blade = rotor.blade
+    eq = model.equilibrium
+    q, qd = sim.q[:, 0], sim.qd[:, 0]
+    zero = np.zeros_like(q)
+    blade_pitch = eq.control_input if rotor.control.system == "none" else None
+    pose = blade_pose(blade, q, qd, zero, blade_pitch)
+    C = pose.C_hub_blade
+    S = C @ blade.first_moment
+    J = C @ blade.inertia @ np.swapaxes(C, 1, 2)
+    m = blade.mass
+
+    def kinetic(v: Array, w: Array) -> Array:
+        Jw = (J @ w[:, :, None])[:, :, 0]
+        return np.asarray(
+            0.5 * m * np.sum(v * v, 1) + np.sum(v * cross(w, S), 1) + 0.5 * np.sum(w * Jw, 1)
+        )
+
+    Omega = np.broadcast_to(blade.rotor_speed * _E3, q[:, :3].shape)
+    T2 = kinetic(pose.tip_velocity, pose.omega_rel)
+    T0 = kinetic(cross(Omega, pose.tip), Omega)
+    V_g = -(m * pose.tip + S) @ np.array([0.0, 0.0, -blade.gravity])
+    V_c = _control_potential(rotor, q, eq.control_input)
+    return np.asarray(T2 - T0 + V_g + V_c + flexbeam_strain_energy(model, q))
