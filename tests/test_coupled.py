@@ -277,10 +277,12 @@ def test_body_fixed_reproduces_hub_fixed_shifted_by_omega() -> None:
     Omega = coupled.rotor_speed
     fixed = coupled.modes.eigenvalues
     scale = np.abs(fixed).max()
+    # 1e-8 of the largest |s|: the stiff flexbeam modes (to 3.7e3 rad/s, 1e4 times the
+    # body-free lag stiffness) carry 1e-9 relative round-off through the transform.
     for s in hub.eigenvalues:
         for shift in (0.0, Omega, -Omega):
             target = complex(s.real, abs(s.imag + shift))
-            assert np.min(np.abs(fixed - target)) < 1e-9 * scale, (s, shift)
+            assert np.min(np.abs(fixed - target)) < 1e-8 * scale, (s, shift)
 
 
 def test_azimuth_independence_is_verified_not_assumed() -> None:

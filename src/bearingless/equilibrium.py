@@ -67,9 +67,9 @@ class RotorModel:
     """Everything the stage functions need of one configuration, built once."""
 
     cfg: Any  #: the validated configuration it was built from
-    blade: BladeModel
-    control: ControlModel
-    flexbeam: FlexbeamProperties
+    blade: BladeModel  #: geometry, mass properties and airloads quadrature
+    control: ControlModel  #: pitch-control system and lag damper
+    flexbeam: FlexbeamProperties  #: the flexbeam
 
     @classmethod
     def from_config(cls, cfg: Any) -> RotorModel:
@@ -100,7 +100,13 @@ class RotorModel:
         return isinstance(inflow, str) and self.blade.air_density > 0.0
 
     def fixed_inflow_ratio(self) -> float:
-        """Return the inflow ratio when it is not solved for [-]."""
+        """Return the inflow ratio when it is not solved for.
+
+        Returns
+        -------
+        float
+            ``aero.inflow`` when it is a number; 0 for momentum theory in vacuum [-].
+        """
         inflow = self.cfg.aero.inflow
         if isinstance(inflow, str):
             if inflow != "momentum":
@@ -121,7 +127,7 @@ class BladeLoads:
     aero_force: Array  #: (n, 3) [N], the aerodynamic part of ``force``
     external_force: Array  #: (n, 3) [N], inertia + gravity + aerodynamics (no hub attachment)
     external_moment: Array  #: (n, 3) [N m], the same, about ``P``
-    pose: BladePose
+    pose: BladePose  #: the blade poses the loads were evaluated at
 
 
 def blade_loads(
@@ -190,9 +196,9 @@ class Equilibrium:
     pitch_075: float  #: theta_0.75 [rad]
     flexbeam: FlexbeamSolution  #: flexbeam solution at the tip pose
     tip_stiffness: Array  #: exact 6x6 flexbeam tip stiffness d(F, M)/d(u, phi)
-    iterations: int
+    iterations: int  #: Newton iterations [-]
     residual: float  #: final scaled residual [-]
-    dofs: tuple[str, ...] = field(default=BLADE_DOFS)
+    dofs: tuple[str, ...] = field(default=BLADE_DOFS)  #: names of the entries of ``q``
 
     @property
     def tip_rotation(self) -> Array:
@@ -200,7 +206,14 @@ class Equilibrium:
         return rotation_from_angles(*self.q[ROTATION])
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the JSON-ready summary used by ``bearingless analyze --json``."""
+        """Return the JSON-ready summary used by ``bearingless analyze --json``.
+
+        Returns
+        -------
+        dict
+            Tip displacement and rotation, tip angles, pitch, thrust, inflow, control
+            input and convergence data (``docs/cli.md``).
+        """
         return {
             "tip_displacement": self.q[TRANSLATION].tolist(),
             "tip_rotation": self.tip_rotation.tolist(),

@@ -65,6 +65,16 @@ def cross(a: ArrayLike, b: ArrayLike) -> Array:
 
     Same result as :func:`numpy.cross` for 3-vectors, without its axis bookkeeping
     (which dominates for the small batches of the stage functions).
+
+    Parameters
+    ----------
+    a, b
+        Vectors, shape (..., 3), broadcastable.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        ``a x b``.
     """
     a, b = np.asarray(a), np.asarray(b)
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
@@ -80,6 +90,16 @@ def cross(a: ArrayLike, b: ArrayLike) -> Array:
 def rot1(a: ArrayLike) -> Array:
     """Return the active rotation by ``a`` [rad] about axis 1, shape ``(..., 3, 3)``.
 
+    Parameters
+    ----------
+    a
+        Angle [rad], scalar or array (real or complex).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        The rotation matrices [-].
+
     Examples
     --------
     >>> import numpy as np
@@ -94,6 +114,16 @@ def rot1(a: ArrayLike) -> Array:
 def rot2(a: ArrayLike) -> Array:
     """Return the active rotation by ``a`` [rad] about axis 2, shape ``(..., 3, 3)``.
 
+    Parameters
+    ----------
+    a
+        Angle [rad], scalar or array (real or complex).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        The rotation matrices [-].
+
     Examples
     --------
     >>> import numpy as np
@@ -107,6 +137,16 @@ def rot2(a: ArrayLike) -> Array:
 
 def rot3(a: ArrayLike) -> Array:
     """Return the active rotation by ``a`` [rad] about axis 3, shape ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    a
+        Angle [rad], scalar or array (real or complex).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        The rotation matrices [-].
 
     Examples
     --------
@@ -159,6 +199,16 @@ def rotation_from_angles(zeta: ArrayLike, beta: ArrayLike, theta: ArrayLike) -> 
 def angles_from_rotation(C: ArrayLike) -> tuple[float, float, float]:
     r"""Return ``(zeta, beta, theta)`` [rad] with ``rotation_from_angles(zeta, beta, theta) == C``.
 
+    Parameters
+    ----------
+    C
+        Rotation matrix, shape (3, 3) [-].
+
+    Returns
+    -------
+    tuple of float
+        ``(zeta, beta, theta)`` [rad].
+
     Notes
     -----
     From :math:`C e_1 = (\cos\zeta\cos\beta, \sin\zeta\cos\beta, \sin\beta)` and
@@ -185,6 +235,17 @@ def angular_velocity_matrix(zeta: ArrayLike, beta: ArrayLike, theta: ArrayLike) 
     change of the angles rotates the frame by :math:`\delta\phi = H\,\delta(\zeta,\beta,\theta)`.
     Broadcasts over leading axes: shape ``(..., 3, 3)``; ``theta`` does not enter.
 
+
+    Parameters
+    ----------
+    zeta, beta, theta
+        Angles of the [H79] sequence [rad], broadcastable.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        ``H`` [-], columns ``n3``, ``-R3(zeta) n2``, ``R3(zeta) R2(-beta) n1``.
+
     Notes
     -----
     .. math:: \omega = \dot\zeta\, n_3 - \dot\beta\, R_3(\zeta) n_2
@@ -202,6 +263,16 @@ def skew(v: ArrayLike) -> Array:
     """Return the cross-product matrix ``[v]x`` with ``skew(v) @ w == cross(v, w)``.
 
     ``v`` has shape ``(..., 3)``; the result ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    v
+        Vectors, shape (..., 3).
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        Cross-product matrices.
     """
     v = np.asarray(v)
     x, y, w = v[..., 0], v[..., 1], v[..., 2]
@@ -210,13 +281,34 @@ def skew(v: ArrayLike) -> Array:
 
 
 def unskew(S: ArrayLike) -> Array:
-    """Return ``v`` from its cross-product matrix (the antisymmetric part of ``S``)."""
+    """Return ``v`` from its cross-product matrix (the antisymmetric part of ``S``).
+
+    Parameters
+    ----------
+    S
+        A 3x3 matrix.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        ``v`` with ``skew(v)`` the antisymmetric part of ``S``.
+    """
     S = np.asarray(S)
     return 0.5 * np.array([S[2, 1] - S[1, 2], S[0, 2] - S[2, 0], S[1, 0] - S[0, 1]])
 
 
 def rotation_from_vector(phi: ArrayLike) -> Array:
     r"""Return :math:`\exp([\phi]_\times)`, the rotation by ``|phi|`` [rad] about ``phi``.
+
+    Parameters
+    ----------
+    phi
+        Rotation vector, shape (3,) [rad] (real or complex).
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        The rotation matrix [-].
 
     Notes
     -----
@@ -239,6 +331,16 @@ def rotation_from_vector(phi: ArrayLike) -> Array:
 
 def vector_from_rotation(C: ArrayLike) -> Array:
     r"""Return the rotation vector ``phi`` with ``rotation_from_vector(phi) == C``, ``|phi| <= pi``.
+
+    Parameters
+    ----------
+    C
+        Rotation matrix, shape (3, 3) [-].
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The rotation vector [rad], ``|phi| <= pi``.
 
     Notes
     -----
