@@ -326,13 +326,14 @@ def rate_disturbance(
     qd, zd = np.zeros((nb, 6)), np.zeros(4)
     rotating = model.dofs[: 6 * nb]
     mb = multiblade_names(BLADE_DOFS, b) if nb == b else ()
+    single = [f"{dof}[1]" for dof in BLADE_DOFS]  # the hub-fixed blade is blade 1
     x_fixed = np.zeros(6 * b)
     for name, value in rates.items():
         if name in rotating:
             i = rotating.index(name)
             qd[i // 6, i % 6] += value
-        elif nb == 1 and name in rotating_names(BLADE_DOFS, 1):
-            qd[0, rotating_names(BLADE_DOFS, 1).index(name)] += value
+        elif nb == 1 and name in single:
+            qd[0, single.index(name)] += value
         elif name in mb:
             x_fixed[mb.index(name)] += value
         elif name in model.body_dofs:
