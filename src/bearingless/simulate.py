@@ -76,7 +76,6 @@ from .multiblade import (
     inverse_multiblade_matrix,
     multiblade_derivatives,
     multiblade_names,
-    rotating_names,
 )
 
 if TYPE_CHECKING:
