@@ -167,7 +167,7 @@ def matrix_pencil(
     --------
     >>> t = np.linspace(0.0, 2.0, 201)
     >>> fit = matrix_pencil(t, np.exp(-0.5 * t) * np.cos(30.0 * t))
-    >>> s = fit.eigenvalues[0]
+    >>> s = complex(fit.eigenvalues[0])
     >>> round(-s.real, 9), round(s.imag, 9)
     (0.5, 30.0)
     """
