@@ -442,6 +442,16 @@ def test_local_processes_equal_the_serial_run_bitwise() -> None:
     assert len(seen) == 4
 
 
+def test_refinement_on_local_processes_equals_the_serial_run() -> None:
+    # case III-T over 7 pitches refines one step: its intermediate points run on the
+    # workers too, and the tracks are those of the serial run
+    cfg = load_config("case-III-T")
+    vary = {"analysis.pitch": list(np.linspace(0.0, 0.3, 7))}
+    serial = sweep(cfg, vary, chunk_size=2)
+    assert serial.tracking[0].refined
+    _assert_same(serial, sweep(cfg, vary, chunk_size=2, jobs=2))
+
+
 @pytest.mark.parametrize("processes", [False, True], ids=["threads", "processes"])
 def test_dask_local_cluster_equals_the_serial_run_bitwise(processes: bool) -> None:
     distributed = pytest.importorskip("distributed", reason="the 'dask' extra is not installed")

@@ -418,31 +418,59 @@ def _result(
 # --------------------------------------------------------------------------- tracking
 
 
-def _refiner(plan: _Plan, row: range) -> Callable[[float, float], list[Modes]]:
+@dataclass(frozen=True, slots=True)
+class _Refinement:
+    """The intermediate points of one refined tracking step: their settings."""
+
+    cfg: Config
+    settings: tuple[dict[str, Any], ...]
+
+
+def _run_refinement(task: _Refinement) -> list[Modes] | None:
+    """Analyse the intermediate points from cold starts (None: one of them failed)."""
+    got: list[Modes] = []
+    with threadpool_limits(limits=1, user_api="blas"):
+        for settings in task.settings:
+            try:
+                cfg = task.cfg
+                for key, value in settings.items():
+                    cfg = replace_key(cfg, key, value)
+                got.append(analyze(cfg).modes)
+            except NotImplementedAnalysisError:
+                raise
+            except BearinglessError:  # no refinement where an intermediate point fails
+                return None
+    return got
+
+
+def _refiner(
+    plan: _Plan,
+    row: range,
+    done: Mapping[tuple[float, float], list[Modes] | None],
+    wanted: dict[tuple[float, float], _Refinement],
+) -> Callable[[float, float], list[Modes]]:
     """Return the ``refine`` hook of :func:`bearingless.tracking.track` for one row.
 
     Parameters of the hook are (fractional) global point indices; the varied keys are
-    interpolated linearly along the row and the links applied to them. Each point starts
-    cold, so the refinement does not depend on the chunks or on where they ran.
+    interpolated linearly along the row and the links applied to them. The hook serves
+    the steps already analysed (``done``) and records the others in ``wanted``,
+    answering "no refinement" for them this time (see :func:`_track_rows`).
     """
     at = np.arange(row.start, row.stop, dtype=np.float64)
     values = {k: np.array([float(plan.varied(i)[k]) for i in row]) for k in plan.keys}
 
     def refine(pa: float, pb: float) -> list[Modes]:
-        got: list[Modes] = []
+        if (pa, pb) in done:
+            return done[pa, pb] or []
+        settings = []
         for x in np.linspace(pa, pb, REFINE_POINTS + 2)[1:-1]:
             varied = {k: float(np.interp(x, at, v)) for k, v in values.items()}
-            settings: dict[str, Any] = dict(varied)
+            point: dict[str, Any] = dict(varied)
             for key, link in plan.links:
-                settings[key] = varied[link] if isinstance(link, str) else link(varied)
-            try:
-                cfg = plan.cfg
-                for key, value in settings.items():
-                    cfg = replace_key(cfg, key, value)
-                got.append(analyze(cfg).modes)
-            except BearinglessError:  # no refinement where an intermediate point fails
-                return []
-        return got
+                point[key] = varied[link] if isinstance(link, str) else link(varied)
+            settings.append(point)
+        wanted[pa, pb] = _Refinement(plan.cfg, tuple(settings))
+        return []
 
     return refine
 
@@ -459,62 +487,95 @@ _EMPTY_TRACKING = Tracking(
 )
 
 
-def _track_rows(plan: _Plan, points: Sequence[PointResult | None]) -> list[Tracking]:
-    """Track the modes of each row through its converged points."""
+def _track_rows(
+    plan: _Plan, points: Sequence[PointResult | None], workers: _Workers
+) -> list[Tracking]:
+    """Track the modes of each row through its converged points, refining in batches.
+
+    The tracking is run once per refinement level: each pass serves the steps analysed
+    so far and collects the steps it would refine next, which are then analysed
+    together on ``workers`` (in parallel like the points); the pass that asks for
+    nothing new is the result. It equals tracking with a hook that analyses each step
+    on demand, since the hook's answers are the same cold-start analyses.
+    """
     # an integer key (rotor.blades) has no intermediate values to refine with
     integral = any(isinstance(a[0], int) for a in plan.axes)
-    out = []
-    for row in plan.rows():
-        idx = _converged(points, row)
-        modes = _modes_at(points, idx)
-        if not modes:
-            out.append(_EMPTY_TRACKING)
-            continue
-        refine = None if integral else _refiner(plan, row)
-        out.append(track(modes, np.array(idx, np.float64), refine=refine, max_depth=REFINE_DEPTH))
-    return out
+    done: dict[tuple[float, float], list[Modes] | None] = {}
+    while True:
+        wanted: dict[tuple[float, float], _Refinement] = {}
+        out = []
+        for row in plan.rows():
+            idx = _converged(points, row)
+            modes = _modes_at(points, idx)
+            if not modes:
+                out.append(_EMPTY_TRACKING)
+                continue
+            refine = None if integral else _refiner(plan, row, done, wanted)
+            params = np.array(idx, np.float64)
+            out.append(track(modes, params, refine=refine, max_depth=REFINE_DEPTH))
+        if not wanted:
+            return out
+        steps = list(wanted)
+
+        def collect(result: tuple[int, list[Modes] | None], steps: list[Any] = steps) -> None:
+            done[steps[result[0]]] = result[1]
+
+        workers.run(_indexed_refinement, list(enumerate(wanted[k] for k in steps)), collect)
+
+
+def _indexed_refinement(task: tuple[int, _Refinement]) -> tuple[int, list[Modes] | None]:
+    return task[0], _run_refinement(task[1])
 
 
 # --------------------------------------------------------------------------- execution
 
 
-def _execute(
-    plan: _Plan,
-    chunks: Sequence[tuple[int, int]],
-    jobs: int,
-    client: Any,
-    done: Callable[[list[PointResult]], None],
-) -> None:
-    """Run ``chunks``, calling ``done(records)`` in the main process as each finishes."""
-    tasks = [_Chunk.of(plan, a, b) for a, b in chunks]
-    if client is not None:
-        _execute_dask(tasks, client, done)
-    else:
-        _caller_runs(_run_chunk, tasks, jobs, done)
+class _Workers:
+    """Where tasks run: here, on spawned worker processes with this one, or on Dask.
 
-
-def _caller_runs(
-    fn: Callable[[_T], _R], tasks: Sequence[_T], jobs: int, done: Callable[[_R], None]
-) -> None:
-    """Run ``fn`` on every task on ``jobs`` cores: spawned workers and this process.
-
-    ``jobs - 1`` spawned worker processes take tasks from the front, this process takes
-    them from the back ("caller runs") until they meet; ``done(result)`` is called here
-    as each finishes. The calling process works too so that ``jobs`` cores are busy, and
-    the second or so that a spawned interpreter needs to import numpy, scipy and numba
-    and load the cached kernels overlaps with useful work instead of being waited for.
-    'spawn' (not 'fork') because the caller may have threads (a Dask client, a GUI), and
-    it behaves the same on every platform; a script calling this needs the usual
-    ``if __name__ == "__main__":`` guard.
+    ``run(fn, tasks, done)`` calls ``fn`` on every task and ``done(result)`` in this
+    process as each finishes, in any order. With ``jobs > 1``, ``jobs - 1`` spawned
+    worker processes take tasks from the front while this process takes them from the
+    back ("caller runs") until they meet: ``jobs`` cores are busy, and the second or so
+    that a spawned interpreter needs to import numpy, scipy and numba and load the
+    cached kernels overlaps with useful work instead of being waited for. The pool is
+    started at the first batch and kept for the next ones (the refinement of the
+    tracks) until :meth:`close`. 'spawn' (not 'fork') because the caller may have
+    threads (a Dask client, a GUI), and it behaves the same on every platform; a script
+    that runs sweeps with ``jobs > 1`` needs the usual ``if __name__ == "__main__":``
+    guard.
     """
-    if jobs <= 1 or len(tasks) <= 1:
-        for task in tasks:
-            done(fn(task))
-        return
-    context = multiprocessing.get_context("spawn")
-    executor = ProcessPoolExecutor(max_workers=min(jobs - 1, len(tasks) - 1), mp_context=context)
-    try:
-        futures: list[Future[_R]] = [executor.submit(fn, t) for t in tasks]
+
+    def __init__(self, jobs: int, client: Any = None) -> None:
+        self.jobs = jobs
+        self.client = client
+        self._executor: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> _Workers:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Let the worker processes go (they exit on their own once idle)."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=False, cancel_futures=True)
+            self._executor = None
+
+    def run(self, fn: Callable[[_T], _R], tasks: Sequence[_T], done: Callable[[_R], None]) -> None:
+        """Run ``fn`` on every task, calling ``done`` with each result here."""
+        if self.client is not None:
+            _run_dask(self.client, fn, tasks, done)
+            return
+        if self.jobs <= 1 or len(tasks) <= 1:
+            for task in tasks:
+                done(fn(task))
+            return
+        if self._executor is None:
+            context = multiprocessing.get_context("spawn")
+            self._executor = ProcessPoolExecutor(max_workers=self.jobs - 1, mp_context=context)
+        futures: list[Future[_R]] = [self._executor.submit(fn, t) for t in tasks]
         pending = list(range(len(tasks)))
 
         def collect(block: bool) -> None:
@@ -523,27 +584,38 @@ def _caller_runs(
                     done(futures[i].result())
                     pending.remove(i)
 
-        for i in reversed(range(len(tasks))):
-            if i in pending and futures[i].cancel():  # not started by a worker: run it here
-                pending.remove(i)
-                done(fn(tasks[i]))
-            collect(block=False)
-        collect(block=True)
-    finally:
-        # every result is in (or the run failed): the idle workers exit on their own,
-        # no need to wait the ~0.2 s it takes them
-        executor.shutdown(wait=False, cancel_futures=True)
+        try:
+            for i in reversed(range(len(tasks))):
+                if i in pending and futures[i].cancel():  # not started by a worker: here
+                    pending.remove(i)
+                    done(fn(tasks[i]))
+                collect(block=False)
+            collect(block=True)
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
 
 
-def _execute_dask(tasks: Sequence[_Chunk], client: Any, done: Callable[[Any], None]) -> None:
-    """Submit every chunk to a ``distributed.Client`` and collect them as they finish."""
+def _caller_runs(
+    fn: Callable[[_T], _R], tasks: Sequence[_T], jobs: int, done: Callable[[_R], None]
+) -> None:
+    """Run one batch of tasks on ``jobs`` cores (see :class:`_Workers`)."""
+    with _Workers(jobs) as workers:
+        workers.run(fn, tasks, done)
+
+
+def _run_dask(
+    client: Any, fn: Callable[[_T], _R], tasks: Sequence[_T], done: Callable[[_R], None]
+) -> None:
+    """Submit every task to a ``distributed.Client`` and collect them as they finish."""
     try:
         import distributed
     except ImportError as error:  # pragma: no cover - a client implies distributed
         raise ConfigError(
             "client: needs dask.distributed (pip install 'bearingless[dask]')"
         ) from error
-    futures = [client.submit(_run_chunk, t, pure=False) for t in tasks]
+    futures = [client.submit(fn, t, pure=False) for t in tasks]
     as_completed: Callable[[list[Any]], Iterable[Any]] = distributed.as_completed
     try:
         for f in as_completed(futures):
@@ -646,8 +718,10 @@ def sweep(
                 )
             )
 
-    _execute(plan, todo, jobs, client, done)
-    return _result(plan, points, _track_rows(plan, points))
+    with _Workers(jobs, client) as workers:
+        workers.run(_run_chunk, [_Chunk.of(plan, a, b) for a, b in todo], done)
+        tracking = _track_rows(plan, points, workers)
+    return _result(plan, points, tracking)
 
 
 def _check_resume(plan: _Plan, resume: SweepResult) -> None:
