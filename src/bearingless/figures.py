@@ -436,12 +436,17 @@ def select_mode(result: SweepResult, mode: str) -> Track:
 
     * rotating frame: the track with the largest participation of the coordinate
       (``zeta`` for lag, ``theta`` for torsion, ``beta`` for flap);
-    * fixed frame, ``"<whirl> <motion>"``: among the tracks labelled ``"<whirl> ..."``
-      there, the one with the largest participation of the first cyclic coordinates
-      of the motion (``zeta_1c + zeta_1s``).
+    * fixed frame, ``"<whirl> <motion>"``: among the tracks on that branch there (the
+      regressing branch below 1/rev, the progressing one between 1 and 3/rev), the one
+      with the largest participation of the first cyclic coordinates of the motion
+      (``zeta_1c + zeta_1s``). The branch is told by frequency, not by label: where the
+      regressing lag mode coalesces with a body mode its label is the body's, and a
+      stiff flexbeam mode can carry a share of cyclic lag too.
 
-    The choice depends on the first point only, so a sweep with a finer step (the
-    same first point) chooses the same mode.
+    In the fixed frame the track that carries the requested label at the *last* point
+    (the top of a rotor-speed sweep, where the modes are apart) comes first; the rules
+    above apply when no single track does. Either way the choice depends on one end
+    point only, so a sweep with a finer step chooses the same mode.
     """
     whirl, _, motion = mode.partition(" ")
     if result.frame == "rotating" and mode in _BY_CONTENT:
@@ -452,11 +457,19 @@ def select_mode(result: SweepResult, mode: str) -> Track:
         names = (f"{dof}_1c", f"{dof}_1s")
     else:
         return result.track(mode)
+    if result.frame == "fixed":
+        # At the top of a rotor-speed sweep the modes are apart and their labels
+        # unambiguous; the tracking carries the one labelled so back down through
+        # the coalescence, where labels follow the dominant (body) coordinate.
+        named = [t for t in result.tracks if t.line == 0 and t.present[-1] and t.labels[-1] == mode]
+        if len(named) == 1:
+            return named[0]
     best, best_share = None, -1.0
+    Omega = _first_rotor_speed(result)
     for t in result.tracks:
         if t.line != 0 or not t.present[0]:
             continue
-        if whirl and not t.labels[0].startswith(f"{whirl} "):
+        if whirl and not _whirl_branch(whirl, float(t.eigenvalues[0].imag), Omega):
             continue
         cols = [i for i, n in enumerate(t.dof_names) if n in names]
         share = float(t.participation[0, cols].sum())
@@ -468,6 +481,21 @@ def select_mode(result: SweepResult, mode: str) -> Track:
 
 
 _WHIRLS = ("regressing", "progressing")
+
+
+def _first_rotor_speed(result: SweepResult) -> float:
+    """Return Omega [rad/s] at the sweep's first point."""
+    for t in result.tracks:
+        if t.present[0]:
+            return float(t.rotor_speed[0])
+    raise BearinglessError("no mode at the sweep's first point")
+
+
+def _whirl_branch(whirl: str, omega: float, Omega: float) -> bool:
+    """Whether a fixed-frame frequency ``omega`` lies on the regressing or progressing branch."""
+    if whirl == "regressing":
+        return omega < Omega
+    return Omega < omega < 3.0 * Omega
 
 
 def _run_sweep(
