@@ -779,7 +779,8 @@ def _simulate_table(data: Mapping[str, Any], source: str) -> str:
     lines = [
         f"simulate {source}: {data['disturbance']}, {sim['revolutions']:g} revolutions",
         f"  {sim['method']}, rtol {sim['rtol']:g}: {sim['evaluations']} evaluations, "
-        f"{sim['flexbeam_solves']} flexbeam solves, {sim['seconds']:.1f} s",
+        f"{sim['flexbeam_solves']} flexbeam solves ({sim['flexbeam_reuses']} tangent "
+        f"reuses), {sim['seconds']:.1f} s",
         "",
         f"{'':<16} {'sigma [1/s]':>12} {'omega [rad/s]':>14} {'omega/Omega':>11}",
         f"{'eigen-analysis':<16} {mode['sigma']:>12.6g} {mode['omega']:>14.6g} "
@@ -833,6 +834,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             "evaluations": sim.evaluations,
             "jacobians": sim.jacobians,
             "flexbeam_solves": sim.flexbeam_solves,
+            "flexbeam_reuses": sim.flexbeam_reuses,
             "seconds": sim.seconds,
         },
     }

@@ -108,6 +108,11 @@ _ANGLE_NAMES = ("zeta", "beta", "theta", "roll", "pitch")
 #: disturbance: their free oscillation is removed at the start and below this level
 #: their quasi-static part matters to the slow motion only at second order.
 FAST_TOLERANCE = 1e-4
+#: Largest pose change [-] (translations over l, angles in rad) over which a flexbeam
+#: solution's exact tangent replaces a new solve: the neglected second-order term,
+#: about 1e-14 of the loads, lies below the solver's tolerance (1e-13).
+TANGENT_RADIUS = 1e-7
+_RECENT = 6  # solved poses kept: the three stages of a step, the step before
 #: Gauss-Legendre points of the strain-energy path integral (exact for a polynomial
 #: integrand of degree 11; the integrand is smooth over a small pose change).
 _ENERGY_POINTS = 6
@@ -368,6 +373,9 @@ class _Integrand:
         self.q_eq = np.tile(model.equilibrium.q, (self.nb, 1))
         self.flex = flexbeams_at_pose(model, self.q_eq, (model.equilibrium.flexbeam,) * self.nb)
         self._pose_key = self.q_eq.tobytes()
+        self._recent: list[tuple[Array, Flexbeams]] = [(self.q_eq, self.flex)]
+        self.pose_unit = np.array([model.rotor.flexbeam.length] * 3 + [1.0] * 3)
+        self.tangent_reuses = 0
         self._accel_key = b""
         self._accel: tuple[Array, Array] = (np.zeros(0), np.zeros((0, 0)))
         self.flexbeam_solves = 0
@@ -382,11 +390,27 @@ class _Integrand:
         return q, qd, z, zd
 
     def flexbeams(self, q: Array) -> Flexbeams:
+        """Return the flexbeam loads at the poses ``q``, reusing recent solutions.
+
+        The nearest of the last solved poses (a Radau step evaluates three stages, each
+        again in every Newton iteration) starts the solve; when it lies within
+        :data:`TANGENT_RADIUS` the solve is skipped and its tangent carries the loads
+        over, with an error of the order of the radius squared, below the solver's own.
+        """
         key = q.tobytes()
-        if key != self._pose_key:
-            self.flex = solve_flexbeams(self.model, q, self.flex.solutions)
-            self._pose_key = key
+        if key == self._pose_key:
+            return self.flex
+        distance = [float(np.max(np.abs(q - qc) / self.pose_unit)) for qc, _ in self._recent]
+        i = int(np.argmin(distance))
+        base = self._recent[i][1]
+        if distance[i] < TANGENT_RADIUS:
+            self.flex = flexbeams_at_pose(self.model, q, base.solutions)
+            self.tangent_reuses += self.nb
+        else:
+            self.flex = solve_flexbeams(self.model, q, base.solutions)
+            self._recent = [*self._recent[-(_RECENT - 1) :], (q.copy(), self.flex)]
             self.flexbeam_solves += self.nb
+        self._pose_key = key
         return self.flex
 
     def accelerations(self, t: float, y: Array) -> tuple[Array, Array]:
@@ -644,6 +668,7 @@ def simulate(
         jacobians=int(sol.njev),
         decompositions=int(sol.nlu),
         flexbeam_solves=f.flexbeam_solves,
+        flexbeam_reuses=f.tangent_reuses,
         seconds=seconds,
     )
 
@@ -670,6 +695,7 @@ class Simulation:
     jacobians: int  #: Jacobian evaluations [-]
     decompositions: int  #: LU decompositions [-]
     flexbeam_solves: int  #: flexbeam equilibria solved [-]
+    flexbeam_reuses: int  #: evaluations served by a recent solution's tangent [-]
     seconds: float  #: wall-clock time of the integration [s]
 
     @property
