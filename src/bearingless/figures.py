@@ -8,8 +8,8 @@ the paper's range; Figs. 13-17 sweep the rotor speed :math:`\bar\Omega` with the
 free (subcases A, air resonance, and B, ground resonance).
 
 Every curve is one tracked mode (:class:`bearingless.sweep.Track`), never a pointwise
-pick: the mode is chosen by its content at the first point of the sweep and followed
-from there (:func:`select_mode`); on a coupled sweep the lag modes are the regressing
+pick: the mode is chosen at one end of the sweep and followed from there
+(:func:`select_mode`); on a coupled sweep the lag modes are the regressing
 (:math:`\Omega - \omega_\zeta`) and progressing (:math:`\Omega + \omega_\zeta`) ones.
 
 What "ours shows" is generated from the numbers (:meth:`FigureData.ours`), never
