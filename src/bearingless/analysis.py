@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from .blade import BLADE_MODE_LABELS
-from .coupled import RotorBodyModel, coupled_modes, floquet_analysis, trim_target
 from .equilibrium import Equilibrium, RotorModel, solve_equilibrium
 from .errors import NotImplementedAnalysisError
 from .linearize import LinearSystem, linearize_hub_fixed
@@ -172,6 +171,10 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
         raise NotImplementedAnalysisError(
             f"aero.inflow = {cfg.aero.inflow!r}: not implemented yet; use 'momentum' or a number"
         )
+    # Imported here: the coupled analysis and Floquet bring in scipy.integrate, which a
+    # hub-fixed run (and every sweep worker's start) need not pay for.
+    from .coupled import RotorBodyModel, coupled_modes, floquet_analysis, trim_target
+
     model = RotorBodyModel.from_config(cfg)
     eq = solve_equilibrium(model.rotor, trim_target(cfg), guess=previous)
     Omega = model.rotor.blade.rotor_speed
