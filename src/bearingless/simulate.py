@@ -585,10 +585,13 @@ def simulate(
     flexbeam length ``l``, body translations over the rotor radius ``R``, rates over
     ``Omega``): the absolute tolerance is ``rtol a`` on the slow subspace and
     ``FAST_TOLERANCE a`` on the flexbeam translation modes, the relative tolerance
-    ``rtol`` on everything. Measured (docs/simulation.md): with the default
-    ``rtol = 1e-6`` the decay rate identified from 10 revolutions differs from its
-    converged value by about 1e-5 1/s, far below the 0.005 1/s of the eigenvalue
-    checks, at some 20 steps per revolution.
+    ``rtol`` on everything. Measured (docs/simulation.md; 10 revolutions from 1e-4 rad,
+    hub-fixed case II and ground resonance IIIB(T)): the identified decay rate differs
+    from the eigenvalue by 1e-4 1/s at ``rtol = 1e-4``, 6e-6 at 1e-5 and 5e-7 at the
+    default 1e-6 (about 40 steps per revolution), decades inside the 0.005 1/s of the
+    eigenvalue checks. The looser tolerance of the fast subspace pays at large
+    amplitudes, where the nonlinear terms keep driving the flexbeam modes: at 0.05 rad
+    it saves a factor 3 to 5 in evaluations for the same result.
 
     The initial state is ``disturbance`` put on the slow manifold
     (:func:`_on_slow_manifold`): the flexbeam translations and their rates are moved
