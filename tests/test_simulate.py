@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from bearingless._simulate_start import periodic_system
 from bearingless.analysis import analyze
 from bearingless.cli import main
 from bearingless.config import load_config
@@ -30,7 +31,6 @@ from bearingless.errors import BearinglessError
 from bearingless.multiblade import inverse_multiblade_matrix, multiblade_derivatives
 from bearingless.simulate import (
     _Integrand,
-    _periodic_system,
     jacobi_integral,
     mass_matrix,
     mode_disturbance,
@@ -193,7 +193,7 @@ def test_periodic_system_is_reconstructed_exactly_from_eight_azimuths(failed_dam
     # the loads depend on the azimuth through R3(psi_k): M, C, K are trigonometric
     # polynomials of degree 2, which eight samples fix (round-off only)
     _, model = failed_damper
-    J = _periodic_system(model, 0.0)
+    J = periodic_system(model, 0.0)
     f = _Integrand(model, 0.0)
     t = 0.0123  # an azimuth between the samples
     direct = f.jac(t, np.zeros(2 * model.size))

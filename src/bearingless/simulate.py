@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -53,6 +53,7 @@ import scipy.integrate
 import scipy.linalg
 from numpy.typing import NDArray
 
+from ._simulate_energy import flexbeam_strain_energy, jacobi_integral
 from ._simulate_model import (
     Flexbeams,
     SimulationModel,
@@ -64,24 +65,15 @@ from ._simulate_model import (
     residual,
     simulation_model,
     solve_flexbeams,
-    t_matrix,
 )
-from .blade import BLADE_DOFS, ROTATION, TRANSLATION, blade_pose
-from .equilibrium import RotorModel
+from ._simulate_start import Disturbance, mode_disturbance, rate_disturbance
+from .blade import BLADE_DOFS, ROTATION, TRANSLATION
 from .errors import BearinglessError, ConvergenceError
-from .flexbeam import FlexbeamSolution
-from .frames import cross
-from .fuselage import BODY_DOFS
-from .multiblade import (
-    inverse_multiblade_matrix,
-    multiblade_derivatives,
-    multiblade_names,
-)
+from .multiblade import inverse_multiblade_matrix, multiblade_names
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from .modes import Modes
     from .sysid import Identification
 
 __all__ = [
@@ -102,8 +94,6 @@ __all__ = [
 Array = NDArray[Any]
 logger = logging.getLogger(__name__)
 
-_E3 = np.array([0.0, 0.0, 1.0])
-_ANGLE_NAMES = ("zeta", "beta", "theta", "roll", "pitch")
 #: Absolute tolerance of the fast (flexbeam translation) subspace, relative to the
 #: disturbance. Their free oscillation is removed at the start; what the nonlinear
 #: terms drive into them is left to Radau's damping. Measured: from 1e-2 to 1e-6 the
@@ -115,244 +105,6 @@ FAST_TOLERANCE = 1e-4
 #: about 1e-14 of the loads, lies below the solver's tolerance (1e-13).
 TANGENT_RADIUS = 1e-7
 _RECENT = 6  # solved poses kept: the three stages of a step, the step before
-#: Gauss-Legendre points of the strain-energy path integral (exact for a polynomial
-#: integrand of degree 11; the integrand is smooth over a small pose change).
-_ENERGY_POINTS = 6
-
-
-# --------------------------------------------------------------------------- disturbances
-
-
-@dataclass(frozen=True, slots=True)
-class Disturbance:
-    """Initial departure from the equilibrium (rotating frame, all simulated blades)."""
-
-    q: Array  #: blade coordinates minus their equilibrium values (n_blades, 6) [m, rad]
-    qd: Array  #: blade rates (n_blades, 6) [m/s, rad/s]
-    z: Array  #: body coordinates, all four (4,) [m, rad]
-    zd: Array  #: body rates (4,) [m/s, rad/s]
-    description: str  #: what was disturbed, for reports
-    psi0: float = 0.0  #: azimuth of blade 1 at t = 0 [rad]
-
-
-def _is_angle(name: str) -> bool:
-    return name.split("_")[0].split("[")[0] in _ANGLE_NAMES
-
-
-def _fixed_frame_to_rotating(
-    model: SimulationModel, x: Array, xd: Array, names: Sequence[str], psi0: float
-) -> tuple[Array, Array, Array, Array]:
-    """Map fixed-frame (multiblade + body) displacement and rate to rotating blades."""
-    b, nb = model.blades, model.n_blades
-    mb = multiblade_names(BLADE_DOFS, b)
-    if nb != b or tuple(names[: len(mb)]) != mb:
-        raise ValueError(
-            f"mode coordinates {tuple(names[:4])}...: expected multiblade names "
-            f"{mb[:4]}... of a {b}-bladed coupled model (analysis.case = {model.case!r})"
-        )
-    T, dT, _ = multiblade_derivatives(psi0, b, 6)
-    Omega = model.rotor_speed
-    q = (T @ x[: 6 * b]).reshape(b, 6)
-    qd = (T @ xd[: 6 * b] + Omega * dT @ x[: 6 * b]).reshape(b, 6)
-    z, zd = np.zeros(4), np.zeros(4)
-    for name, xi, xdi in zip(names[6 * b :], x[6 * b :], xd[6 * b :], strict=True):
-        z[BODY_DOFS.index(name)], zd[BODY_DOFS.index(name)] = xi, xdi
-    return q, qd, z, zd
-
-
-def mode_disturbance(
-    model: SimulationModel,
-    modes: Modes,
-    mode: int | str,
-    amplitude: float,
-    *,
-    psi0: float = 0.0,
-) -> Disturbance:
-    r"""Return the initial state of one mode of the eigen-analysis, at a given amplitude.
-
-    Parameters
-    ----------
-    model
-        The simulation model.
-    modes
-        Modes of the same configuration (``analyze(cfg).modes``): rotating-frame blade
-        coordinates (hub fixed) or multiblade and body coordinates (coupled; also the
-        dominant-harmonic vectors of a Floquet analysis).
-    mode
-        Index into ``modes`` or a label (``"lag"``, ``"regressing lag"``).
-    amplitude
-        Largest angle of the mode's displacement vector, blade (in the frame of the
-        modes) or body [rad].
-    psi0
-        Azimuth of blade 1 at ``t = 0`` [rad].
-
-    Returns
-    -------
-    Disturbance
-        :math:`x_0 = \mathrm{Re}(a v)`, :math:`\dot x_0 = \mathrm{Re}(a s v)`, mapped to
-        the rotating blades by :math:`q = T(\psi_0) x`, :math:`\dot q = T\dot x + \Omega
-        T' x` (:func:`bearingless.multiblade.multiblade_derivatives`) for fixed-frame
-        modes: the start of the linear system's free motion in that mode alone.
-
-    Raises
-    ------
-    ValueError
-        An unknown label, an index out of range, or modes of another kind of model.
-    """
-    labels = modes.labels
-    if isinstance(mode, str):
-        if mode not in labels:
-            raise ValueError(f"mode {mode!r}: not a mode label; expected one of {list(labels)}")
-        j = labels.index(mode)
-    else:
-        j = int(mode)
-        if not -len(labels) <= j < len(labels):
-            raise ValueError(f"mode = {j}: out of range for {len(labels)} modes")
-    names = modes.dof_names
-    v = modes.vectors[:, j]
-    s = complex(modes.eigenvalues[j])
-    if len({id(rotor) for rotor in model.rotors}) > 1:
-        q, qd, z, zd = _floquet_start(model, s, amplitude, psi0)
-    else:
-        peak = max((abs(v[i]) for i, n in enumerate(names) if _is_angle(n)), default=0.0)
-        a = amplitude / (peak or float(np.max(np.abs(v))))
-        x, xd = (a * v).real, (a * s * v).real
-        if tuple(names) == BLADE_DOFS:
-            if model.n_blades != 1:
-                raise ValueError(
-                    f"modes of one blade (coordinates {BLADE_DOFS}) for a model of "
-                    f"{model.n_blades} blades: use the modes of analysis.case = {model.case!r}"
-                )
-            q, qd, z, zd = x[None, :], xd[None, :], np.zeros(4), np.zeros(4)
-        else:
-            q, qd, z, zd = _fixed_frame_to_rotating(model, x, xd, names, psi0)
-    label = labels[j]
-    return Disturbance(
-        q=q,
-        qd=qd,
-        z=z,
-        zd=zd,
-        description=f"mode {label!r}, amplitude {amplitude:g} rad",
-        psi0=psi0,
-    )
-
-
-def _periodic_system(model: SimulationModel, psi0: float) -> Callable[[float], Array]:
-    """Return ``t -> J(t)``, the state matrix of the linearization about the equilibrium.
-
-    The loads depend on the azimuth through ``R3(psi_k)`` only, so that ``M, C, K`` are
-    trigonometric polynomials of degree 2 in ``psi`` (:mod:`bearingless.coupled`): eight
-    samples give them exactly, and ``J = [[0, I], [-M^-1 K, -M^-1 C]]`` follows.
-    """
-    f = _Integrand(model, psi0)
-    N = model.size
-    n_psi = 8
-    eq_state = State(f.q_eq, np.zeros_like(f.q_eq), np.zeros_like(f.q_eq), *np.zeros((3, 4)))
-    samples = []
-    for psi in 2.0 * np.pi * np.arange(n_psi) / n_psi:
-        _, A = derivatives(model, psi, eq_state, f.flex, ("qdd", "zdd"))
-        _, KC = derivatives(model, psi, eq_state, f.flex, ("q", "z", "qd", "zd"))
-        samples.append(np.concatenate([A, KC], axis=1))
-    coef = np.fft.rfft(np.array(samples), axis=0) / n_psi
-    harmonics = np.arange(coef.shape[0])
-    weight = np.where((harmonics == 0) | (harmonics == n_psi // 2), 1.0, 2.0)
-    Omega = model.rotor_speed
-
-    def J(t: float) -> Array:
-        AKC = np.einsum("h,hij->ij", weight * np.exp(1j * harmonics * (psi0 + Omega * t)), coef)
-        out = np.zeros((2 * N, 2 * N))
-        out[:N, N:] = np.eye(N)
-        out[N:] = -np.linalg.solve(AKC.real[:, :N], AKC.real[:, N:])
-        return out
-
-    return J
-
-
-def _floquet_start(
-    model: SimulationModel, s: complex, amplitude: float, psi0: float
-) -> tuple[Array, Array, Array, Array]:
-    r"""Return the state of a Floquet solution at ``t = 0`` for the exponent nearest ``s``.
-
-    The monodromy matrix :math:`\Phi(T)` of the linearization (DOP853, ``rtol =
-    1e-10``), its eigenvector for the multiplier nearest :math:`e^{sT}`, scaled so that
-    its largest fixed-frame angle is ``amplitude`` and real. A Floquet mode's
-    fixed-frame vector (one harmonic of the periodic solution) would excite the other
-    modes through the harmonics it leaves out; this start excites the one mode alone.
-    """
-    J = _periodic_system(model, psi0)
-    n = 2 * model.size
-    period = 2.0 * np.pi / model.rotor_speed
-    sol = scipy.integrate.solve_ivp(
-        lambda t, x: (J(t) @ x.reshape(n, n)).ravel(), (0.0, period), np.eye(n).ravel(),
-        method="DOP853", rtol=1e-10, atol=1e-12,
-    )  # fmt: skip
-    if sol.status != 0:
-        raise ConvergenceError(f"monodromy matrix: {sol.message}")
-    mu, V = np.linalg.eig(sol.y[:, -1].reshape(n, n))
-    v = V[:, int(np.argmin(np.abs(mu - np.exp(s * period))))]
-    b, N = model.blades, model.size
-    fixed = np.r_[inverse_multiblade_matrix(psi0, b, 6) @ v[: 6 * b], v[6 * b : N]]
-    names = multiblade_names(BLADE_DOFS, b) + model.body_dofs
-    angles = [i for i, name in enumerate(names) if _is_angle(name)]
-    i_peak = angles[int(np.argmax(np.abs(fixed[angles])))]
-    x = (amplitude * v * abs(fixed[i_peak]) / fixed[i_peak] / abs(fixed[i_peak])).real
-    z, zd = np.zeros(4), np.zeros(4)
-    z[model.body.active], zd[model.body.active] = x[6 * b : N], x[N + 6 * b :]
-    return x[: 6 * b].reshape(b, 6), x[N : N + 6 * b].reshape(b, 6), z, zd
-
-
-def rate_disturbance(
-    model: SimulationModel, rates: Mapping[str, float], *, psi0: float = 0.0
-) -> Disturbance:
-    """Return an initial state at the equilibrium with given coordinate rates.
-
-    Parameters
-    ----------
-    model
-        The simulation model.
-    rates
-        Rate per coordinate [m/s, rad/s]: rotating blade coordinates (``"zeta[2]"``;
-        ``"zeta"`` for the single hub-fixed blade), multiblade coordinates
-        (``"zeta_1c"``: mapped to the blades at ``psi0``) or body coordinates
-        (``"roll"``).
-    psi0
-        Azimuth of blade 1 at ``t = 0`` [rad].
-
-    Returns
-    -------
-    Disturbance
-        Zero displacement, the given rates.
-
-    Raises
-    ------
-    ValueError
-        An unknown coordinate name (the message lists the valid ones).
-    """
-    nb, b = model.n_blades, model.blades
-    qd, zd = np.zeros((nb, 6)), np.zeros(4)
-    rotating = model.dofs[: 6 * nb]
-    mb = multiblade_names(BLADE_DOFS, b) if nb == b else ()
-    single = [f"{dof}[1]" for dof in BLADE_DOFS]  # the hub-fixed blade is blade 1
-    x_fixed = np.zeros(6 * b)
-    for name, value in rates.items():
-        if name in rotating:
-            i = rotating.index(name)
-            qd[i // 6, i % 6] += value
-        elif nb == 1 and name in single:
-            qd[0, single.index(name)] += value
-        elif name in mb:
-            x_fixed[mb.index(name)] += value
-        elif name in model.body_dofs:
-            zd[BODY_DOFS.index(name)] += value
-        else:
-            valid = list(rotating) + list(mb) + list(model.body_dofs)
-            raise ValueError(f"coordinate {name!r}: unknown; expected one of {valid}")
-    if nb == b:
-        qd += (multiblade_derivatives(psi0, b, 6)[0] @ x_fixed).reshape(b, 6)
-    text = ", ".join(f"d({n})/dt = {v:g}" for n, v in rates.items())
-    return Disturbance(
-        q=np.zeros((nb, 6)), qd=qd, z=np.zeros(4), zd=zd, description=text, psi0=psi0
-    )
 
 
 # --------------------------------------------------------------------------- integration
@@ -838,148 +590,3 @@ class Simulation:
         axes[-1].set_xlabel("revolutions")
         fig.suptitle(self.disturbance.description, fontsize="medium")
         return fig
-
-
-# --------------------------------------------------------------------------- energy
-
-
-def _control_potential(rotor: RotorModel, q: Array, control_input: float) -> Array:
-    """Return the potential energy of the pitch-control system (n,) [J] (theory.md sec. 8)."""
-    model, control = rotor.blade, rotor.control
-    zero = np.zeros_like(q)
-    blade_pitch = control_input if control.system == "none" else None
-    pose = blade_pose(model, q, zero, zero, blade_pitch)
-    V = np.zeros(q.shape[0])
-    if control.system == "torque_tube":
-        R0 = model.C_hub_root
-        Cr = np.einsum("ji,njk,kl->nil", R0, pose.C_el, R0)
-        vartheta = np.arctan(Cr[:, 2, 1] / Cr[:, 2, 2])
-        V += 0.5 * control.torque_tube_stiffness * (vartheta - control_input) ** 2
-    links = []
-    if control.system in ("pitch_link", "pitch_link_snubber"):
-        S = control.swashplate_point + control_input * _E3
-        links.append(
-            (S, control.pitch_arm_point, control.pitch_link_stiffness, control.pitch_link_length)
-        )
-    if control.system == "pitch_link_snubber":
-        links.append(
-            (control.snubber_ground_point, control.snubber_arm_point,
-             control.snubber_stiffness, control.snubber_length)
-        )  # fmt: skip
-    for ground, arm, k, d0 in links:
-        d = pose.tip + np.einsum("nij,j->ni", pose.C_hub_tip, arm) - ground
-        V += 0.5 * k * (np.linalg.norm(d, axis=1) - d0) ** 2
-    return V
-
-
-def flexbeam_strain_energy(model: SimulationModel, q: Array) -> Array:
-    r"""Return the flexbeam's strain energy relative to the equilibrium, per pose.
-
-    Parameters
-    ----------
-    model
-        The simulation model (blade 1's flexbeam).
-    q
-        Blade coordinates of blade 1, (n, 6) [m, rad].
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        :math:`U(q) - U(q_{eq})` [J].
-
-    Notes
-    -----
-    The work of the blade's loads on the flexbeam tip along the straight path in
-    coordinate space from the equilibrium,
-
-    .. math:: U(q) - U(q_{eq}) = \int_0^1 L_{fb}(q_\lambda)\cdot T(q_\lambda)\,(q - q_{eq})
-              \,d\lambda, \qquad q_\lambda = q_{eq} + \lambda (q - q_{eq}),
-
-    by Gauss-Legendre quadrature on exact flexbeam solutions. The flexbeam is
-    hyperelastic, so the result does not depend on the path; its use in
-    :func:`jacobi_integral` tests that the discrete model keeps this property.
-    """
-    eq = model.equilibrium
-    nodes, weights = np.polynomial.legendre.leggauss(_ENERGY_POINTS)
-    lam, w = 0.5 * (nodes + 1.0), 0.5 * weights
-    solutions: tuple[FlexbeamSolution, ...] = (eq.flexbeam,)
-    one = SimulationModel(
-        rotors=model.rotors[:1], numbers=model.numbers[:1], azimuths=model.azimuths[:1],
-        blades=model.blades, body=model.body, equilibrium=eq,
-        steady_torque=model.steady_torque, case=model.case,
-    )  # fmt: skip
-    U = np.zeros(len(q))
-    for i, qi in enumerate(np.asarray(q, dtype=float)):
-        dq = qi - eq.q
-        for lj, wj in zip(lam, w, strict=True):
-            ql = (eq.q + lj * dq)[None, :]
-            flex = solve_flexbeams(one, ql, solutions)
-            solutions = flex.solutions
-            U[i] += wj * flex.loads[0] @ (t_matrix(ql[0]) @ dq)
-    return U
-
-
-def jacobi_integral(sim: Simulation) -> Array:
-    r"""Return the rotating-frame energy (Jacobi) integral of a hub-fixed blade simulation.
-
-    Parameters
-    ----------
-    sim
-        A simulation of the hub-fixed blade (no body coordinates).
-
-    Returns
-    -------
-    ndarray, shape (n,)
-        :math:`h = T_2 - T_0 + V_g + V_c + U_{fb}` [J] at each sample, relative to the
-        flexbeam's strain energy at the equilibrium.
-
-    Raises
-    ------
-    BearinglessError
-        For a simulation with body coordinates.
-
-    Notes
-    -----
-    In the frame turning at the constant :math:`\Omega` about ``n3`` the blade's
-    Lagrangian does not depend on time, so Jacobi's integral is constant when the forces
-    are conservative (vacuum, no lag damper; gravity along the shaft):
-
-    * :math:`T_2 = \tfrac12 m|\dot r_P|^2 + \dot r_P\cdot(\omega_r\times S) +
-      \tfrac12\omega_r\cdot J\omega_r`, the kinetic energy of the motion relative to
-      the hub frame (:math:`S = m\rho`, ``J`` about ``P``, hub components);
-    * :math:`T_0`, the same with :math:`\dot r_P \to \Omega n_3\times r_P`,
-      :math:`\omega_r \to \Omega n_3`: minus the centrifugal potential;
-    * :math:`V_g = -g\cdot(m r_P + S)`;
-    * :math:`V_c`, the control-system potentials of ``docs/theory.md`` section 8;
-    * :math:`U_{fb}`, the flexbeam's strain energy (:func:`flexbeam_strain_energy`).
-    """
-    model = sim.model
-    if model.body_dofs or model.n_blades != 1:
-        raise BearinglessError(
-            "jacobi_integral: the hub-fixed blade only (with a moving body the rotor "
-            "drive at constant Omega does work)"
-        )
-    rotor = model.rotor
-    blade = rotor.blade
-    eq = model.equilibrium
-    q, qd = sim.q[:, 0], sim.qd[:, 0]
-    zero = np.zeros_like(q)
-    blade_pitch = eq.control_input if rotor.control.system == "none" else None
-    pose = blade_pose(blade, q, qd, zero, blade_pitch)
-    C = pose.C_hub_blade
-    S = C @ blade.first_moment
-    J = C @ blade.inertia @ np.swapaxes(C, 1, 2)
-    m = blade.mass
-
-    def kinetic(v: Array, w: Array) -> Array:
-        Jw = (J @ w[:, :, None])[:, :, 0]
-        return np.asarray(
-            0.5 * m * np.sum(v * v, 1) + np.sum(v * cross(w, S), 1) + 0.5 * np.sum(w * Jw, 1)
-        )
-
-    Omega = np.broadcast_to(blade.rotor_speed * _E3, q[:, :3].shape)
-    T2 = kinetic(pose.tip_velocity, pose.omega_rel)
-    T0 = kinetic(cross(Omega, pose.tip), Omega)
-    V_g = -(m * pose.tip + S) @ np.array([0.0, 0.0, -blade.gravity])
-    V_c = _control_potential(rotor, q, eq.control_input)
-    return np.asarray(T2 - T0 + V_g + V_c + flexbeam_strain_energy(model, q))
