@@ -827,16 +827,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         "method": result.method,
         "eigenvalue": result.modes[j].to_dict(),
         "identified": ident.to_dict(),
-        "simulation": {
-            "revolutions": args.revolutions,
-            "method": sim.method,
-            "rtol": sim.rtol,
-            "evaluations": sim.evaluations,
-            "jacobians": sim.jacobians,
-            "flexbeam_solves": sim.flexbeam_solves,
-            "flexbeam_reuses": sim.flexbeam_reuses,
-            "seconds": sim.seconds,
-        },
+        "simulation": sim.to_dict(),
     }
     if args.out is not None:
         _write(args.out, data, cfg, sim.table())

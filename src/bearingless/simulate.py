@@ -460,6 +460,30 @@ class Simulation:
         """Time in rotor revolutions, ``Omega t / 2 pi`` [-]."""
         return np.asarray(self.t * self.model.rotor_speed / (2.0 * np.pi))
 
+    def to_dict(self) -> dict[str, Any]:
+        """Return the JSON record of how the simulation was run (no time histories).
+
+        Returns
+        -------
+        dict
+            ``disturbance`` (description), ``revolutions``, ``method``, ``rtol``,
+            ``fast_cutoff [rad/s]``, ``evaluations``, ``jacobians``, ``decompositions``,
+            ``flexbeam_solves``, ``flexbeam_reuses``, ``seconds``.
+        """
+        return {
+            "disturbance": self.disturbance.description,
+            "revolutions": float(f"{self.revolutions[-1]:.12g}"),
+            "method": self.method,
+            "rtol": self.rtol,
+            "fast_cutoff": self.fast_cutoff,
+            "evaluations": self.evaluations,
+            "jacobians": self.jacobians,
+            "decompositions": self.decompositions,
+            "flexbeam_solves": self.flexbeam_solves,
+            "flexbeam_reuses": self.flexbeam_reuses,
+            "seconds": self.seconds,
+        }
+
     def perturbation(self) -> Array:
         """Return the blade coordinates minus their equilibrium values.
 
