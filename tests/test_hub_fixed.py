@@ -274,3 +274,28 @@ def test_linearization_matches_central_difference(preset: str) -> None:
 
 def test_blade_dofs_order_is_the_papers() -> None:
     assert BLADE_DOFS == ("u", "v", "w", "zeta", "beta", "theta")
+
+
+def test_lag_damper_spring_is_conservative() -> None:
+    """A lag-damper spring with the blade coned: still a Hessian, still sigma = 0.
+
+    The spring acts on zeta alone (potential K zeta^2 / 2); a torque about n3 would do
+    work K zeta sin(beta) d(theta) on the pitch too and break the symmetry at beta != 0.
+    """
+    cfg = load_config(
+        "case-II",
+        [
+            "aero.air_density=0.0",
+            "lag_damper.stiffness=2.0e4",
+            "lag_damper.damping=0.0",
+            "flexbeam.precone=0.1",
+            "blade.precone=0.05",
+            "analysis.pitch=0.2",
+        ],
+    )
+    rotor = RotorModel.from_config(cfg)
+    eq = solve_equilibrium(rotor)
+    sys_ = linearize_hub_fixed(rotor, eq)
+    assert_allclose(sys_.K, sys_.K.T, atol=1e-8 * np.abs(sys_.K).max())
+    modes = hub_fixed_modes(rotor, sys_)
+    assert np.all(np.abs(modes.sigma) < 1e-7 * np.abs(modes.eigenvalues).max())

@@ -22,8 +22,8 @@ input ``c`` is, by case,
   fixed in the rotating hub, :math:`G = r_O + (u_2, v_2, w_2)`, to the arm point
   :math:`r_P + C_{hub,tip}(x_2, y_2, z_2)`.
 
-The lag damper (beyond [H79]) is a linear torsional spring and viscous damper about
-``n3`` between the blade root and the hub acting on the lead angle ``zeta``.
+The lag damper (beyond [H79]) is a linear spring and viscous damper between the blade
+root and the hub acting on the lead angle ``zeta`` alone.
 """
 
 from __future__ import annotations
@@ -216,21 +216,32 @@ def control_loads(
     return F, M
 
 
-def lag_damper_loads(control: ControlModel, q: Array, qd: Array) -> Array:
+def lag_damper_loads(control: ControlModel, pose: BladePose, q: Array, qd: Array) -> Array:
     r"""Return the lag damper's moment on the blades, hub components [N m].
 
     Parameters
     ----------
     control
         The control model (lag damper constants).
+    pose
+        Blade poses (for ``H``, the map from angle rates to angular velocity).
     q, qd
         Blade coordinates and rates, shape (n, 6).
 
     Returns
     -------
     ndarray, shape (n, 3)
-        :math:`-(K_{ld}\zeta + C_{ld}\dot\zeta)\, n_3`.
+        The moment ``M`` with :math:`H^T M = (-(K_{ld}\zeta + C_{ld}\dot\zeta), 0, 0)`.
+
+    Notes
+    -----
+    The damper acts on the lead angle alone: its generalized force is
+    :math:`-K_{ld}\zeta - C_{ld}\dot\zeta` on ``zeta`` and zero on ``beta`` and ``theta``, so
+    the spring is exactly conservative (potential :math:`	frac12 K_{ld}\zeta^2`). For
+    small flap it is the torque :math:`-(K_{ld}\zeta + C_{ld}\dot\zeta)\, n_3`.
     """
     torque = -(control.lag_stiffness * q[:, 3] + control.lag_damping * qd[:, 3])
     zero = 0.0 * torque
-    return np.stack([zero, zero, torque], axis=-1)
+    Q = np.stack([torque, zero, zero], axis=-1)
+    moment: Array = np.linalg.solve(np.swapaxes(pose.H, 1, 2), Q[:, :, None])[:, :, 0]
+    return moment

@@ -167,7 +167,7 @@ def blade_loads(
     F, M = inertia_gravity_loads(model, pose, hub)
     Fa, Ma = aerodynamic_loads(model, pose, hub, inflow_ratio)
     Fc, Mc = control_loads(model, rotor.control, pose, control_input)
-    M_ld = lag_damper_loads(rotor.control, q, qd)
+    M_ld = lag_damper_loads(rotor.control, pose, q, qd)
     F_ext, M_ext = F + Fa, M + Ma
     return BladeLoads(
         force=F_ext + Fc,
