@@ -22,13 +22,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .blade import BLADE_DOFS, ROTATION, TRANSLATION, HubMotion
-from .coupled import RotorBodyModel, trim_target
+from .coupled import RotorBodyModel, hub_motion, steady_torque, trim_target
 from .equilibrium import Equilibrium, RotorModel, blade_loads, solve_equilibrium
 from .flexbeam import FlexbeamSolution, solve_tip_pose, tip_stiffness
 from .frames import (
     angular_velocity_matrix,
     cross,
-    rot3,
     rotation_from_angles,
     vector_from_rotation,
 )
@@ -159,34 +158,13 @@ def _hub(
     model: SimulationModel, psi_k: Array, z: Array, zd: Array, zdd: Array
 ) -> tuple[BodyMotion, HubMotion, Array, Array]:
     """Return the body motion, the hub motion in each row's blade frame, R3 and V."""
-    motion = body_motion(model.body, z, zd, zdd)
-    v, a, V = motion.point(np.array([0.0, 0.0, model.body.hub_height]))
-    R = rot3(psi_k)
-    Rt = np.swapaxes(R, 1, 2)
-    Omega = model.rotor_speed
-
-    def to_hub(x: Array) -> Array:
-        return np.asarray((Rt @ x[:, :, None])[:, :, 0])
-
-    hub = HubMotion(
-        velocity=to_hub(v),
-        acceleration=to_hub(a),
-        angular_velocity=to_hub(motion.omega) + Omega * _E3,
-        angular_acceleration=to_hub(motion.alpha + Omega * cross(motion.omega, _E3)),
-        gravity=to_hub(motion.gravity),
-    )
+    motion, hub, R, V = hub_motion(model.body, model.rotor_speed, psi_k, z, zd, zdd)
     return motion, hub, R, V
 
 
 def _steady_torque(model: SimulationModel) -> float:
     """Return the steady torque of the ``b`` blades about the shaft [N m]."""
-    eq = model.equilibrium
-    z = np.zeros((1, 4))
-    _, hub, _, _ = _hub(model, np.zeros(1), z, z, z)
-    z6 = np.zeros((1, 6))
-    loads = blade_loads(model.rotor, eq.q[None], z6, z6, eq.control_input, eq.inflow_ratio, hub)
-    moment = loads.external_moment + cross(loads.pose.tip, loads.external_force)
-    return model.blades * float(moment[0, 2])
+    return steady_torque(model.rotor, model.body, model.blades, model.equilibrium)
 
 
 def _rows(

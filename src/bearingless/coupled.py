@@ -67,7 +67,9 @@ __all__ = [
     "fixed_frame_labels",
     "fixed_frame_system",
     "floquet_analysis",
+    "hub_motion",
     "rotating_frame_system",
+    "steady_torque",
     "trim_target",
 ]
 
@@ -146,20 +148,37 @@ def trim_target(cfg: Any) -> tuple[str, float]:
     return ("thrust", float(thrust))
 
 
-def _hub_motion(
-    model: RotorBodyModel, psi_k: Array, z: Array, zd: Array, zdd: Array
+def hub_motion(
+    body: BodyModel, Omega: float, psi_k: Array, z: Array, zd: Array, zdd: Array
 ) -> tuple[Any, HubMotion, Array, Array]:
-    """Return the body motion and the hub motion in each row's blade frame."""
-    body = model.body
+    """Return the body motion and the hub motion in each row's blade frame.
+
+    Parameters
+    ----------
+    body
+        The body model (hub height, gravity).
+    Omega
+        Rotor speed [rad/s].
+    psi_k
+        Azimuth of each row's blade [rad], shape (n,).
+    z, zd, zdd
+        Body coordinates, rates and accelerations, shape (n, 4).
+
+    Returns
+    -------
+    motion, hub, R, V
+        The :class:`~bearingless.fuselage.BodyMotion`, the
+        :class:`~bearingless.blade.HubMotion` in blade-k hub components, ``R3(psi_k)``
+        (body <- hub, (n, 3, 3)) and the hub center's partial velocities (n, 3, 4).
+    """
     motion = body_motion(body, z, zd, zdd)
     v, a, V = motion.point(np.array([0.0, 0.0, body.hub_height]))
     R = rot3(psi_k)  # body <- blade-k hub frame, (n, 3, 3)
     Rt = np.swapaxes(R, 1, 2)
-    Omega = model.rotor.blade.rotor_speed
     e3 = np.array([0.0, 0.0, 1.0])
 
     def to_hub(x: Array) -> Array:
-        return (Rt @ x[:, :, None])[:, :, 0]
+        return np.asarray((Rt @ x[:, :, None])[:, :, 0])
 
     hub = HubMotion(
         velocity=to_hub(v),
@@ -169,6 +188,13 @@ def _hub_motion(
         gravity=to_hub(motion.gravity),
     )
     return motion, hub, R, V
+
+
+def _hub_motion(
+    model: RotorBodyModel, psi_k: Array, z: Array, zd: Array, zdd: Array
+) -> tuple[Any, HubMotion, Array, Array]:
+    """Return :func:`hub_motion` for the rotor-body model."""
+    return hub_motion(model.body, model.rotor.blade.rotor_speed, psi_k, z, zd, zdd)
 
 
 @dataclass(frozen=True, slots=True)
@@ -267,14 +293,36 @@ def equations_of_motion(
     return Residual(blades=R_blades, body=Q, flexbeams=tuple(sols))
 
 
-def _steady_torque(model: RotorBodyModel, eq: Equilibrium) -> float:
-    """Return the steady rotor torque on the body about the shaft, b blades [N m]."""
+def steady_torque(rotor: RotorModel, body: BodyModel, blades: int, eq: Equilibrium) -> float:
+    """Return the steady rotor torque on the body about the shaft.
+
+    Parameters
+    ----------
+    rotor
+        One blade's rotor model.
+    body
+        The body model.
+    blades
+        Number of blades b.
+    eq
+        The hover equilibrium.
+
+    Returns
+    -------
+    float
+        b times one blade's external moment about the hub center, along n3 [N m].
+    """
     z0 = np.zeros((1, 4))
-    _, hub, _, _ = _hub_motion(model, np.zeros(1), z0, z0, z0)
+    _, hub, _, _ = hub_motion(body, rotor.blade.rotor_speed, np.zeros(1), z0, z0, z0)
     z6 = np.zeros((1, 6))
-    loads = blade_loads(model.rotor, eq.q[None], z6, z6, eq.control_input, eq.inflow_ratio, hub)
+    loads = blade_loads(rotor, eq.q[None], z6, z6, eq.control_input, eq.inflow_ratio, hub)
     moment = loads.external_moment + cross(loads.pose.tip, loads.external_force)
-    return model.b * float(moment[0, 2])
+    return blades * float(moment[0, 2])
+
+
+def _steady_torque(model: RotorBodyModel, eq: Equilibrium) -> float:
+    """Return :func:`steady_torque` for the rotor-body model [N m]."""
+    return steady_torque(model.rotor, model.body, model.b, eq)
 
 
 def _blade_rows(
