@@ -19,9 +19,9 @@ import numpy as np
 
 from .blade import BLADE_MODE_LABELS
 from .equilibrium import Equilibrium, RotorModel, solve_equilibrium
-from .errors import NotImplementedAnalysisError
+from .inflow import INFLOW_LABELS, InflowModel, hub_fixed_inflow
 from .linearize import LinearSystem, linearize_hub_fixed
-from .modes import Modes, second_order_modes
+from .modes import Modes, mixed_order_modes, second_order_modes
 
 __all__ = ["BLADE_MODE_LABELS", "StabilityResult", "analyze", "hub_fixed_modes"]
 
@@ -118,14 +118,28 @@ def hub_fixed_modes(rotor: RotorModel, system: LinearSystem) -> Modes:
     """
     length = rotor.flexbeam.length
     weights = np.array([1.0 / length**2] * 3 + [1.0] * 3)
-    return second_order_modes(
+    if not system.first_order:
+        return second_order_modes(
+            system.M,
+            system.C,
+            system.K,
+            system.dofs,
+            labels=BLADE_MODE_LABELS,
+            rotor_speed=system.rotor_speed,
+            weights=weights,
+        )
+    # nu_0: the air's apparent inertia against the b blades' flap inertia (angles weigh 1)
+    inflow = InflowModel.from_config(rotor.cfg, rotor.blade.radius, rotor.blade.rotor_speed)
+    w_nu = inflow.weights()[0] / (rotor.blade.blades * float(rotor.blade.inertia[1, 1]))
+    return mixed_order_modes(
         system.M,
         system.C,
         system.K,
         system.dofs,
-        labels=BLADE_MODE_LABELS,
+        [system.dofs.index(n) for n in system.first_order],
+        weights=np.r_[weights, w_nu],
+        labels={**BLADE_MODE_LABELS, **INFLOW_LABELS},
         rotor_speed=system.rotor_speed,
-        weights=weights,
     )
 
 
@@ -159,6 +173,15 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
         rotor = RotorModel.from_config(cfg)
         eq = solve_equilibrium(rotor, guess=previous)
         system = linearize_hub_fixed(rotor, eq)
+        inflow = InflowModel.from_config(cfg, rotor.blade.radius, rotor.blade.rotor_speed)
+        notes: tuple[str, ...] = ()
+        if inflow.has_states:
+            system = hub_fixed_inflow(rotor, eq, system, inflow)
+            notes = (
+                f"{inflow.kind} inflow: nu_0 driven by the thrust of {rotor.blade.blades} "
+                "blades moving with this one (collective motion); the cyclic inflow "
+                "needs the coupled analysis",
+            )
         return StabilityResult(
             case=case,
             frame="rotating",
@@ -166,10 +189,7 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
             equilibrium=eq,
             system=system,
             modes=hub_fixed_modes(rotor, system),
-        )
-    if cfg.aero.inflow in ("quasi_static", "dynamic"):
-        raise NotImplementedAnalysisError(
-            f"aero.inflow = {cfg.aero.inflow!r}: not implemented yet; use 'momentum' or a number"
+            notes=notes,
         )
     # Imported here: the coupled analysis and Floquet bring in scipy.integrate, which a
     # hub-fixed run (and every sweep worker's start) need not pay for.

@@ -83,8 +83,9 @@ CONTROL_SYSTEMS = ("none", "torque_tube", "pitch_link", "pitch_link_snubber")
 #: ``analysis.case``: hub-fixed blade, air resonance (subcase A), ground resonance (B).
 ANALYSIS_CASES = ("hub_fixed", "air_resonance", "ground_resonance")
 #: ``aero.inflow`` models by name; a number is a fixed inflow ratio instead.
-#: "quasi_static" and "dynamic" are accepted here and implemented by a later issue.
 INFLOW_MODELS = ("momentum", "quasi_static", "dynamic")
+#: ``aero.apparent_mass`` by name; a number scales the Pitt-Peters matrix instead.
+APPARENT_MASSES = ("pitt_peters", "uncorrected")
 #: ``fuselage.degrees_of_freedom`` in canonical order, [H79] Fig. 1.
 FUSELAGE_DEGREES_OF_FREEDOM = ("X", "Y", "roll", "pitch")
 
@@ -331,6 +332,12 @@ class Aero:
         Choice(INFLOW_MODELS, number=FINITE),
         "",
         "lambda, model name or fixed inflow ratio",
+    )
+    apparent_mass: str | float = key(
+        "pitt_peters",
+        Choice(APPARENT_MASSES, number=NONNEGATIVE),
+        "",
+        "M of the dynamic inflow; a number scales the Pitt-Peters matrix",
     )
     tip_loss: float = key(1.0, Real(low=0.0, high=1.0, low_open=True), "", "B")
     root_cutout: float = key(0.0, NONNEGATIVE, "m", "from the blade root")

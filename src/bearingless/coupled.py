@@ -49,8 +49,16 @@ from .equilibrium import Equilibrium, RotorModel, blade_loads
 from .floquet import HillResult, floquet_hill
 from .frames import angular_velocity_matrix, cross, rot3
 from .fuselage import BODY_LABELS, BodyModel, body_loads, body_motion
+from .inflow import (
+    INFLOW_DOFS,
+    INFLOW_LABELS,
+    InflowModel,
+    condense,
+    inflow_field,
+    rotor_loading,
+)
 from .linearize import LinearSystem
-from .modes import Modes, second_order_modes
+from .modes import Modes, mixed_order_modes, second_order_modes
 from .multiblade import (
     azimuth_variation,
     multiblade_names,
@@ -85,7 +93,8 @@ class RotorBodyModel:
 
     rotor: RotorModel  #: blade with the nominal (working) lag damper
     blades: tuple[RotorModel, ...]  #: per blade, with failed dampers removed
-    body: BodyModel
+    body: BodyModel  #: fuselage and landing gear
+    inflow: InflowModel  #: inflow perturbation model (states nu_0, nu_c, nu_s or none)
 
     @classmethod
     def from_config(cls, cfg: Any) -> RotorBodyModel:
@@ -107,7 +116,8 @@ class RotorBodyModel:
         no_damper = dataclasses.replace(rotor.control, lag_damping=0.0, lag_stiffness=0.0)
         broken = dataclasses.replace(rotor, control=no_damper)
         blades = tuple(broken if k in failed else rotor for k in range(1, rotor.blade.blades + 1))
-        return cls(rotor=rotor, blades=blades, body=BodyModel.from_config(cfg))
+        inflow = InflowModel.from_config(cfg, rotor.blade.radius, rotor.blade.rotor_speed)
+        return cls(rotor=rotor, blades=blades, body=BodyModel.from_config(cfg), inflow=inflow)
 
     @property
     def b(self) -> int:
@@ -120,9 +130,19 @@ class RotorBodyModel:
         return all(blade is self.rotor for blade in self.blades)
 
     @property
+    def inflow_dofs(self) -> tuple[str, ...]:
+        """Names of the inflow states of the linear systems (none for frozen inflow)."""
+        return INFLOW_DOFS if self.inflow.has_states else ()
+
+    @property
     def dofs(self) -> tuple[str, ...]:
-        """Rotating-frame coordinate names: blade-major, then the active body ones."""
-        return rotating_names(BLADE_DOFS, self.b) + self.body.dofs
+        """Rotating-frame coordinate names: blade-major, the active body ones, inflow."""
+        return rotating_names(BLADE_DOFS, self.b) + self.body.dofs + self.inflow_dofs
+
+    @property
+    def n_fixed(self) -> int:
+        """Number of fixed-frame coordinates after the blades' (body and inflow)."""
+        return len(self.body.dofs) + len(self.inflow_dofs)
 
 
 def trim_target(cfg: Any) -> tuple[str, float]:
@@ -327,16 +347,18 @@ def _steady_torque(model: RotorBodyModel, eq: Equilibrium) -> float:
 
 def _blade_rows(
     model: RotorBodyModel, blades: list[int], eq: Equilibrium, psi: float
-) -> tuple[Array, Array, Array]:
+) -> tuple[Array, Array, Array, Array]:
     """Complex-step derivatives of the loads of ``blades`` (one model) and their body work.
 
-    Returns ``dL`` (len, 6, 30) of the blade-side loads, ``dQ`` (len, 4, 30) of the body
-    generalized force, and the blades' ``T`` matrix. Columns: q, qd, qdd of the blade
-    (6 each), then z, zd, zdd of the body (4 each). All blades of one model go through
+    Returns ``dL`` (len, 6, n) of the blade-side loads, ``dQ`` (len, 4, n) of the body
+    generalized force, ``dl`` (len, 3, n) of the blades' inflow loading
+    (:func:`bearingless.inflow.rotor_loading`) and the blades' ``T`` matrix. Columns:
+    q, qd, qdd of the blade (6 each), z, zd, zdd of the body (4 each), then with inflow
+    states nu_0, nu_c, nu_s (n = 33; else n = 30). All blades of one model go through
     one batched evaluation of the loads.
     """
     rotor = model.blades[blades[0]]
-    nk, n = len(blades), 30
+    nk, n = len(blades), 33 if model.inflow.has_states else 30
     E6 = 1j * _H * np.eye(6)
     E4 = 1j * _H * np.eye(4)
     q = np.broadcast_to(eq.q, (n, 6)).astype(complex)
@@ -357,7 +379,14 @@ def _blade_rows(
 
     psi_k = np.repeat(psi + 2.0 * np.pi * np.asarray(blades) / model.b, n)
     motion, hub, R, V = _hub_motion(model, psi_k, tile(z), tile(zd), tile(zdd))
-    loads = blade_loads(rotor, tile(q), tile(qd), tile(qdd), eq.control_input, eq.inflow_ratio, hub)
+    lam: Array | float = eq.inflow_ratio
+    inflow: dict[str, Array] = {}
+    if n > 30:
+        nu = np.zeros((n, 3), complex)
+        nu[30:] += 1j * _H * np.eye(3)
+        d_lam, inflow["inflow_gradient"] = inflow_field(psi_k, tile(nu))
+        lam = eq.inflow_ratio + d_lam
+    loads = blade_loads(rotor, tile(q), tile(qd), tile(qdd), eq.control_input, lam, hub, **inflow)
     L = np.concatenate([loads.force, loads.moment], axis=1).imag / _H  # (nk n, 6)
     dL = np.swapaxes(L.reshape(nk, n, 6), 1, 2)
     # Work of the external blade loads on a body motion with the blade held.
@@ -366,9 +395,11 @@ def _blade_rows(
     M = (R @ M_hub[:, :, None])[:, :, 0]
     Q = np.einsum("nij,ni->nj", V, F) + np.einsum("nij,ni->nj", motion.W, M)
     dQ = np.swapaxes((Q.imag / _H).reshape(nk, n, 4), 1, 2)
+    ell = rotor_loading(loads, rotor.blade.radius, psi_k)
+    dl = np.swapaxes((ell.imag / _H).reshape(nk, n, 3), 1, 2)
     T = np.eye(6)
     T[3:, 3:] = angular_velocity_matrix(*eq.q[ROTATION])
-    return dL, dQ, T
+    return dL, dQ, dl, T
 
 
 def _anti_torque_derivative(model: RotorBodyModel, eq: Equilibrium) -> Array:
@@ -416,20 +447,24 @@ def rotating_frame_system(
     Returns
     -------
     M, C, K
-        Square matrices of size ``6 b + n_body``, coordinates :attr:`RotorBodyModel.dofs`.
+        Square matrices of size ``6 b + n_body (+ 3 inflow states)``, coordinates
+        :attr:`RotorBodyModel.dofs`; the inflow rows are first order
+        (:mod:`bearingless.inflow`).
     """
     b, nq = model.b, 6
-    n_all = nq * b + 4
+    n_nu = len(model.inflow_dofs)
+    n_all = nq * b + 4 + n_nu
     M = np.zeros((n_all, n_all))
     C = np.zeros_like(M)
     K = np.zeros_like(M)
-    body = slice(nq * b, n_all)
+    body = slice(nq * b, nq * b + 4)
+    nu = slice(nq * b + 4, n_all)
     groups: dict[int, list[int]] = {}
     for k, blade in enumerate(model.blades):
         groups.setdefault(id(blade), []).append(k)
     for blades in groups.values():
-        dLs, dQs, T = _blade_rows(model, blades, eq, psi)
-        for k, dL, dQ in zip(blades, dLs, dQs, strict=True):
+        dLs, dQs, dls, T = _blade_rows(model, blades, eq, psi)
+        for k, dL, dQ, dl in zip(blades, dLs, dQs, dls, strict=True):
             rows = slice(nq * k, nq * (k + 1))
             K[rows, rows] = T.T @ (eq.tip_stiffness @ T - dL[:, 0:6])
             C[rows, rows] = -T.T @ dL[:, 6:12]
@@ -443,11 +478,25 @@ def rotating_frame_system(
             K[body, body] -= dQ[:, 18:22]
             C[body, body] -= dQ[:, 22:26]
             M[body, body] -= dQ[:, 26:30]
+            if n_nu:
+                # The airloads do not depend on accelerations: no inertia in the
+                # inflow rows (bearingless.inflow).
+                K[rows, nu] = -T.T @ dL[:, 30:33]
+                K[body, nu] -= dQ[:, 30:33]
+                K[nu, rows] = -dl[:, 0:6]
+                C[nu, rows] = -dl[:, 6:12]
+                K[nu, body] -= dl[:, 18:22]
+                C[nu, body] -= dl[:, 22:26]
+                K[nu, nu] -= dl[:, 30:33]
     dB = _body_derivative(model) + _anti_torque_derivative(model, eq)
     K[body, body] -= dB[:, 0:4]
     C[body, body] -= dB[:, 4:8]
     M[body, body] -= dB[:, 8:12]
-    keep = np.r_[np.arange(nq * b), nq * b + model.body.active]
+    if n_nu:
+        inflow = model.inflow
+        K[nu, nu] += np.diag(inflow.load_scale * inflow.gain(eq.inflow_ratio))
+        C[nu, nu] += np.diag(inflow.load_scale * inflow.apparent_mass / inflow.rotor_speed)
+    keep = np.r_[np.arange(nq * b), nq * b + model.body.active, nq * b + 4 + np.arange(n_nu)]
     ix = np.ix_(keep, keep)
     return M[ix], C[ix], K[ix]
 
@@ -489,7 +538,7 @@ def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSy
         at ``psi = 0``.
     """
     Omega = model.rotor.blade.rotor_speed
-    nb = len(model.body.dofs)
+    nb = model.n_fixed
 
     @functools.lru_cache(maxsize=4)
     def rotating(psi: float) -> tuple[Array, Array, Array]:
@@ -499,8 +548,16 @@ def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSy
     # dependence of trigonometric polynomials of degree <= 2 (tests check seven).
     variation = azimuth_variation(rotating, Omega, len(BLADE_DOFS), nb, psi=_CHECK_AZIMUTHS)
     M, C, K = to_fixed_frame(*rotating(0.0), 0.0, Omega, len(BLADE_DOFS), nb)
-    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs
-    system = LinearSystem(M=M, C=C, K=K, dofs=dofs, frame="fixed", rotor_speed=Omega)
+    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs + model.inflow_dofs
+    system = LinearSystem(
+        M=M,
+        C=C,
+        K=K,
+        dofs=dofs,
+        frame="fixed",
+        rotor_speed=Omega,
+        first_order=model.inflow_dofs,
+    )
     return system, variation, rotating(0.0)[0]
 
 
@@ -511,7 +568,8 @@ def _weights(model: RotorBodyModel, M_rot: Array, dofs: tuple[str, ...]) -> Arra
     flexbeam length, angles in radians), times the blade inertia I_beta so that they
     weigh like kinetic energy against the body; each multiblade coordinate also carries
     its share of the b blades (b for collective and differential, b/2 per cyclic).
-    Body coordinates take their diagonal kinetic-energy weight.
+    Body coordinates take their diagonal kinetic-energy weight, inflow states the
+    air's apparent inertia (:meth:`bearingless.inflow.InflowModel.weights`).
     """
     blade = model.rotor.blade
     I_ref = float(blade.inertia[1, 1])
@@ -523,21 +581,27 @@ def _weights(model: RotorBodyModel, M_rot: Array, dofs: tuple[str, ...]) -> Arra
         base = I_ref / length**2 if i % nq < 3 else I_ref
         share = model.b if name.endswith(("_0", "_d")) else model.b / 2.0
         w[i] = base * share
-    w[nblade:] = np.diag(M_rot)[nblade:]
+    w_inflow = dict(zip(INFLOW_DOFS, model.inflow.weights(), strict=True))
+    diag = np.diag(M_rot)
+    for i, name in enumerate(dofs[nblade:], start=nblade):
+        w[i] = w_inflow[name] if name in w_inflow else diag[i]
     return w
 
 
-def _block_indices(dofs: tuple[str, ...], n_body: int) -> list[Array]:
-    """Index sets of the uncoupled blocks: collective, cyclic 1 + body, cyclic m, differential."""
-    nq = len(BLADE_DOFS)
-    n_blade = len(dofs) - n_body
+def _block_indices(dofs: tuple[str, ...], n_fixed: int) -> list[Array]:
+    """Index sets of the uncoupled blocks.
+
+    Collective with ``nu_0``, cyclic 1 with the body and ``nu_c, nu_s``, cyclic m,
+    differential.
+    """
+    n_blade = len(dofs) - n_fixed
     groups: dict[str, list[int]] = {}
     for i, name in enumerate(dofs[:n_blade]):
         block = name.rpartition("_")[2]
         key = block if block in ("0", "d") else block[:-1]
         groups.setdefault(key, []).append(i)
-    groups.setdefault("1", []).extend(range(n_blade, len(dofs)))
-    del nq
+    for i in range(n_blade, len(dofs)):
+        groups.setdefault("0" if dofs[i] == "nu_0" else "1", []).append(i)
     return [np.array(v, dtype=np.intp) for v in groups.values()]
 
 
@@ -593,8 +657,10 @@ def coupled_modes(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem,
     be round-off, otherwise the whole system is solved at once.
     """
     system, variation, M_rot = fixed_frame_system(model, eq)
+    if model.inflow.kind == "quasi_static":
+        system = condense(system, model.inflow_dofs)
     weights = _weights(model, M_rot, system.dofs)
-    blocks = _block_indices(system.dofs, len(model.body.dofs))
+    blocks = _block_indices(system.dofs, len(system.dofs) - len(BLADE_DOFS) * model.b)
     mask = np.zeros(system.M.shape, dtype=bool)
     for idx in blocks:
         mask[np.ix_(idx, idx)] = True
@@ -607,14 +673,27 @@ def coupled_modes(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSystem,
     parts = []
     for idx in blocks:
         ix = np.ix_(idx, idx)
-        sub = second_order_modes(
-            system.M[ix],
-            system.C[ix],
-            system.K[ix],
-            tuple(system.dofs[i] for i in idx),
-            rotor_speed=system.rotor_speed,
-            weights=weights[idx],
-        )
+        names = tuple(system.dofs[i] for i in idx)
+        first = [j for j, name in enumerate(names) if name in system.first_order]
+        if first:
+            sub = mixed_order_modes(
+                system.M[ix],
+                system.C[ix],
+                system.K[ix],
+                names,
+                first,
+                rotor_speed=system.rotor_speed,
+                weights=weights[idx],
+            )
+        else:
+            sub = second_order_modes(
+                system.M[ix],
+                system.C[ix],
+                system.K[ix],
+                names,
+                rotor_speed=system.rotor_speed,
+                weights=weights[idx],
+            )
         parts.append((idx, sub))
     modes = _merge_modes(parts, system.dofs, weights)
     return system, fixed_frame_labels(modes, model.b), variation
@@ -648,16 +727,16 @@ def floquet_analysis(model: RotorBodyModel, eq: Equilibrium) -> HillResult:
     :func:`bearingless.floquet.floquet_second_order`.
     """
     Omega = model.rotor.blade.rotor_speed
-    nb = len(model.body.dofs)
+    nb = model.n_fixed
     system_psi = _rotating_fourier(model, eq)
 
     def fixed(psi: float) -> tuple[Array, Array, Array]:
         M, C, K = system_psi(psi)
         return to_fixed_frame(M, C, K, psi, Omega, len(BLADE_DOFS), nb)
 
-    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs
+    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs + model.inflow_dofs
     weights = _weights(model, system_psi(0.0)[0], dofs)
-    result = floquet_hill(fixed, Omega, dofs, weights=weights)
+    result = floquet_hill(fixed, Omega, dofs, weights=weights, first_order=model.inflow_dofs)
     return dataclasses.replace(result, modes=fixed_frame_labels(result.modes, model.b))
 
 
@@ -691,7 +770,17 @@ def fixed_frame_labels(modes: Modes, b: int) -> Modes:
     Omega = modes.rotor_speed or 0.0
     raw = []
     # Dominance by motion: a cyclic pair's cosine and sine shares count together.
-    group = [n if n in BODY_LABELS else n.rstrip("cs") if n[-1] in "cs" else n for n in names]
+    fixed = {**BODY_LABELS, **INFLOW_LABELS}
+    group = [
+        "inflow"
+        if n in INFLOW_LABELS
+        else n
+        if n in BODY_LABELS
+        else n.rstrip("cs")
+        if n[-1] in "cs"
+        else n
+        for n in names
+    ]
     keys = sorted(set(group), key=group.index)
     for j in range(len(modes)):
         share = {key: 0.0 for key in keys}
@@ -699,8 +788,8 @@ def fixed_frame_labels(modes: Modes, b: int) -> Modes:
             share[g] += float(p)
         top = max(keys, key=lambda key: share[key])
         dom = next(n for n, g in zip(names, group, strict=True) if g == top)
-        if dom in BODY_LABELS:
-            raw.append(BODY_LABELS[dom])
+        if dom in fixed:
+            raw.append(fixed[dom])
             continue
         dof, _, block = dom.rpartition("_")
         physical = BLADE_MODE_LABELS.get(dof, dof)

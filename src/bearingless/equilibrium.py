@@ -50,7 +50,7 @@ from .blade import (
     inertia_gravity_loads,
 )
 from .control import ControlModel, control_loads, lag_damper_loads
-from .errors import ConvergenceError, NotImplementedAnalysisError
+from .errors import ConvergenceError
 from .flexbeam import FlexbeamProperties, FlexbeamSolution, solve_tip_pose, tip_stiffness
 from .frames import rotation_from_angles
 
@@ -109,11 +109,8 @@ class RotorModel:
         """
         inflow = self.cfg.aero.inflow
         if isinstance(inflow, str):
-            if inflow != "momentum":
-                raise NotImplementedAnalysisError(
-                    f"aero.inflow = {inflow!r}: only 'momentum' and a fixed inflow ratio "
-                    "are implemented so far"
-                )
+            # "momentum", "quasi_static" and "dynamic" share the steady momentum inflow;
+            # they differ in the perturbation (bearingless.inflow).
             return 0.0
         return float(inflow)
 

@@ -609,19 +609,32 @@ def _hill_pencil(
 
 
 def _hill_representatives(
-    samples: FloatArray, Omega: float, H: int, weights: FloatArray
+    samples: FloatArray, Omega: float, H: int, weights: FloatArray, mixed: bool = False
 ) -> tuple[ComplexArray, ComplexArray, FloatArray]:
-    """Return the exponents whose eigenvector peaks in harmonic 0, and those vectors."""
+    """Return the exponents whose eigenvector peaks in harmonic 0, and those vectors.
+
+    ``mixed``: the system has first-order coordinates (a singular ``M``); the pencil is
+    then solved by QZ and its infinite eigenvalues dropped.
+    """
     M2, M1, M0 = _hill_pencil(samples, Omega, H)
     size = M2.shape[0]
     n = samples.shape[2]
-    A = np.block(
-        [
-            [np.zeros((size, size)), np.eye(size)],
-            [-np.linalg.solve(M2, M0), -np.linalg.solve(M2, M1)],
-        ]
-    )
-    lam, vec = np.linalg.eig(A)
+    if mixed:
+        A = np.block([[np.zeros((size, size)), np.eye(size)], [-M0, -M1]])
+        B = scipy.linalg.block_diag(np.eye(size), M2)
+        (alpha, beta), vec = scipy.linalg.eig(A, B, homogeneous_eigvals=True)
+        bound = 1e12 * max(float(np.abs(A).max()), 1.0) / max(float(np.abs(B).max()), 1e-300)
+        finite = np.abs(beta) * bound > np.abs(alpha)
+        lam = alpha[finite] / beta[finite]
+        vec = vec[:, finite]
+    else:
+        A = np.block(
+            [
+                [np.zeros((size, size)), np.eye(size)],
+                [-np.linalg.solve(M2, M0), -np.linalg.solve(M2, M1)],
+            ]
+        )
+        lam, vec = np.linalg.eig(A)
     R = vec[:size].reshape(2 * H + 1, n, -1)
     # Complex harmonics -H..H of the solution from the real coefficients:
     # a cos + b sin = (a - i b)/2 e^{i m psi} + (a + i b)/2 e^{-i m psi}.
@@ -667,9 +680,9 @@ def _hill_representatives(
 
 
 def _drop_surplus(
-    s: ComplexArray, v: ComplexArray, share: FloatArray, Omega: float, n: int
+    s: ComplexArray, v: ComplexArray, share: FloatArray, Omega: float, n_exp: int
 ) -> tuple[Any, Any]:
-    """Drop family members beyond the ``2 n`` exponents, the least centred first.
+    """Drop family members beyond the ``n_exp`` exponents, the least centred first.
 
     When the shift correlation cannot tell two members of one family apart (a mode
     split evenly between two harmonics, or eigenvectors blurred by round-off in stiff
@@ -682,7 +695,7 @@ def _drop_surplus(
 
     def surplus() -> int:
         n_real = int(np.sum(np.abs(s[keep].imag) < 1e-9 * scale))
-        return 2 * int(keep.sum()) - n_real - 2 * n
+        return 2 * int(keep.sum()) - n_real - n_exp
 
     for j in np.argsort(share):
         if surplus() <= 0:
@@ -705,6 +718,7 @@ def floquet_hill(
     harmonics: int = 1,
     max_harmonics: int = 15,
     rtol: float = 1e-8,
+    first_order: Sequence[str] = (),
 ) -> HillResult:
     r"""Return the Floquet exponents of a periodic system by Hill's (harmonic balance) method.
 
@@ -727,6 +741,9 @@ def floquet_hill(
         Largest truncation tried [-].
     rtol
         Accepted change of the exponents, relative to the largest, when ``H`` grows by 2.
+    first_order
+        Names of first-order coordinates (inflow states: zero rows and columns of
+        ``M``); their rate terms may vanish too (quasi-static inflow).
 
     Returns
     -------
@@ -761,15 +778,21 @@ def floquet_hill(
     samples = np.array([np.stack([np.asarray(x, float) for x in system(p)]) for p in psis])
     w = np.asarray(weights, dtype=np.float64)
     n = samples.shape[2]
+    names = list(dof_names)
+    f = np.array([names.index(name) for name in first_order], dtype=np.intp)
+    mixed = f.size > 0
+    # Exponents: two per second-order coordinate, one per first-order one with a rate.
+    C_ff = samples[:, 1][:, f][:, :, f].mean(axis=0)
+    n_exp = 2 * (n - f.size) + (int(np.linalg.matrix_rank(C_ff)) if mixed else 0)
     H = int(harmonics)
-    s_prev, _, _ = _hill_representatives(samples, Omega, H, w)
+    s_prev, _, _ = _hill_representatives(samples, Omega, H, w, mixed)
     while True:
         H += 2
-        s, v, share = _hill_representatives(samples, Omega, H, w)
-        s, v = _drop_surplus(s, v, share, Omega, n)
+        s, v, share = _hill_representatives(samples, Omega, H, w, mixed)
+        s, v = _drop_surplus(s, v, share, Omega, n_exp)
         scale = float(np.max(np.abs(s))) if s.size else 1.0
         n_real = int(np.sum(np.abs(s.imag) < 1e-9 * scale))
-        complete = 2 * s.size - n_real == 2 * n
+        complete = 2 * s.size - n_real == n_exp
         # Each exponent against the nearest of the previous truncation, up to the
         # family shift i k Omega: for a mode spread evenly over harmonics (one blade
         # moving alone) the centred member may change with H; its exponent does not.

@@ -38,7 +38,11 @@ _COMPLEX_STEP = 1e-30
 
 @dataclass(frozen=True, slots=True)
 class LinearSystem:
-    """Second-order linear system ``M x'' + C x' + K x = 0`` with named coordinates."""
+    """Linear system ``M x'' + C x' + K x = 0`` with named coordinates.
+
+    Coordinates named in ``first_order`` have zero rows and columns in ``M``
+    (:func:`bearingless.modes.mixed_order_form`).
+    """
 
     M: Array  #: mass matrix [kg, kg m, kg m^2]
     C: Array  #: damping and gyroscopic matrix
@@ -46,6 +50,8 @@ class LinearSystem:
     dofs: tuple[str, ...]  #: coordinate names, in order
     frame: str  #: "rotating" or "fixed"
     rotor_speed: float  #: Omega [rad/s]
+    #: first-order coordinates (inflow states): no inertia, rows of rate and state terms
+    first_order: tuple[str, ...] = ()
 
 
 def linearize_hub_fixed(rotor: RotorModel, eq: Equilibrium) -> LinearSystem:

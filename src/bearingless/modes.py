@@ -35,6 +35,8 @@ __all__ = [
     "Modes",
     "first_order_form",
     "first_order_modes",
+    "mixed_order_form",
+    "mixed_order_modes",
     "modes_from_eigenvectors",
     "second_order_modes",
     "state_matrix",
@@ -474,6 +476,134 @@ def first_order_modes(
     if disp.ndim != 1 or np.any(disp < 0) or np.any(disp >= N):
         raise BearinglessError(f"displacement = {disp.tolist()}: must be state indices in [0, {N})")
     keep = np.flatnonzero(s.imag >= 0.0)
+    return modes_from_eigenvectors(
+        s[keep],
+        V[np.ix_(disp, keep)],
+        dof_names=dof_names,
+        weights=weights,
+        labels=labels,
+        rotor_speed=rotor_speed,
+    )
+
+
+def mixed_order_form(
+    M: ArrayLike, C: ArrayLike, K: ArrayLike, first_order: Sequence[int] | NDArray[np.intp]
+) -> tuple[FloatArray, FloatArray, NDArray[np.intp]]:
+    r"""Return ``(A, E, displacement)`` of ``M q'' + C q' + K q = 0`` with first-order coordinates.
+
+    Parameters
+    ----------
+    M, C, K
+        ``n x n`` matrices; the rows and columns of ``M`` at ``first_order`` are zero
+        (coordinates without inertia, such as the inflow states).
+    first_order
+        Indices of the first-order coordinates ``f``; the others ``s`` are second order.
+
+    Returns
+    -------
+    A, E
+        The pencil ``E x' = A x`` of the state ``x = (q_s, q_s', q_f)``.
+    displacement
+        Position in ``x`` of each coordinate of ``q`` (the dof map).
+
+    Raises
+    ------
+    BearinglessError
+        If ``M`` has inertia on a first-order coordinate or ``M_ss`` is singular.
+
+    Notes
+    -----
+    .. math::
+
+        \begin{bmatrix} I & 0 & 0 \\ 0 & M_{ss} & C_{sf} \\ 0 & 0 & C_{ff} \end{bmatrix}
+        \dot x = -\begin{bmatrix} 0 & -I & 0 \\ K_{ss} & C_{ss} & K_{sf} \\
+        K_{fs} & C_{fs} & K_{ff} \end{bmatrix} x
+
+    ``C_ff`` may be singular (an inflow without apparent mass): the pencil then has
+    infinite eigenvalues, which :func:`mixed_order_modes` drops; the finite ones are
+    those of the statically condensed system.
+    """
+    M_ = _square("M", M)
+    n = M_.shape[0]
+    C_ = _square("C", C, n)
+    K_ = _square("K", K, n)
+    f = np.asarray(first_order, dtype=np.intp)
+    s = np.setdiff1d(np.arange(n), f)
+    scale = float(np.abs(M_).max(initial=0.0))
+    if f.size and (np.abs(M_[f]).max() > 0.0 or np.abs(M_[:, f]).max() > 0.0):
+        raise BearinglessError(
+            f"M: first-order coordinates {f.tolist()} carry inertia (max |M| "
+            f"{max(np.abs(M_[f]).max(), np.abs(M_[:, f]).max()):.3g} of {scale:.3g})"
+        )
+    _require_nonsingular("M_ss", M_[np.ix_(s, s)])
+    ns, nf = s.size, f.size
+    N = 2 * ns + nf
+    A = np.zeros((N, N))
+    E = np.zeros((N, N))
+    v = slice(ns, 2 * ns)
+    r = slice(2 * ns, N)
+    E[:ns, :ns] = np.eye(ns)
+    A[:ns, v] = np.eye(ns)
+    E[v, v] = M_[np.ix_(s, s)]
+    E[v, r] = C_[np.ix_(s, f)]
+    E[r, v] = M_[np.ix_(f, s)]
+    E[r, r] = C_[np.ix_(f, f)]
+    for rows, eq in ((v, s), (r, f)):
+        A[rows, :ns] = -K_[np.ix_(eq, s)]
+        A[rows, v] = -C_[np.ix_(eq, s)]
+        A[rows, r] = -K_[np.ix_(eq, f)]
+    displacement = np.empty(n, dtype=np.intp)
+    displacement[s] = np.arange(ns)
+    displacement[f] = 2 * ns + np.arange(nf)
+    return A, E, displacement
+
+
+def mixed_order_modes(
+    M: ArrayLike,
+    C: ArrayLike,
+    K: ArrayLike,
+    dof_names: Sequence[str],
+    first_order: Sequence[int] | NDArray[np.intp],
+    *,
+    weights: ArrayLike,
+    labels: Mapping[str, str] | None = None,
+    rotor_speed: float | None = None,
+) -> Modes:
+    """Return the finite modes of a system with second- and first-order coordinates.
+
+    Parameters
+    ----------
+    M, C, K
+        ``n x n`` matrices, as :func:`mixed_order_form`.
+    dof_names
+        Names of the ``n`` coordinates.
+    first_order
+        Indices of the first-order coordinates.
+    weights
+        Participation weights of all ``n`` coordinates, positive.
+    labels
+        Physical label of each coordinate name.
+    rotor_speed
+        ``Omega`` [rad/s] for ``frequency_per_rev``.
+
+    Returns
+    -------
+    Modes
+        One mode per conjugate pair and real eigenvalue of the finite spectrum.
+
+    Notes
+    -----
+    QZ (LAPACK ``dggev``) on the pencil of :func:`mixed_order_form`; eigenvalues with
+    a vanishing ``beta`` (infinite, from a singular ``C_ff``) are dropped.
+    """
+    A, E, disp = mixed_order_form(M, C, K, first_order)
+    w_ab, V = scipy.linalg.eig(A, E, homogeneous_eigvals=True)
+    alpha, beta = w_ab[0], w_ab[1]
+    scale = max(float(np.abs(A).max()), 1.0) / max(float(np.abs(E).max()), 1e-300)
+    finite = np.abs(beta) * 1e12 * scale > np.abs(alpha)
+    s = np.zeros(alpha.shape, dtype=np.complex128)
+    s[finite] = alpha[finite] / beta[finite]
+    keep = np.flatnonzero(finite & (s.imag >= 0.0))
     return modes_from_eigenvectors(
         s[keep],
         V[np.ix_(disp, keep)],
