@@ -1,7 +1,9 @@
 """Benchmark: one coupled rotor-body point and one Floquet analysis.
 
 Targets (issue 5): a coupled point (trim, linearization, multiblade transform,
-eigenvalues) under 10 ms warm-started for b = 4; a Floquet analysis under 1 s. Run:
+eigenvalues) under 10 ms warm-started for b = 4; a Floquet analysis under 1 s.
+Target (issue 8): the coupled point with dynamic inflow at most 1.3 times the
+frozen-inflow point (both timed in this run, alternating). Run:
 
     python bench/bench_coupled.py
 
@@ -40,6 +42,24 @@ def main() -> None:
         cold = median_ms(lambda c=cfg: analyze(c), 20)
         warm = median_ms(lambda c=near, g=base: analyze(c, guess=g), 20)
         print(f"{name + ' ' + ' '.join(extra):<46} {cold:>10.1f} {warm:>10.1f}")
+    # Dynamic inflow against frozen, warm, alternating so that load affects both alike.
+    ratios = []
+    for name in ("air-resonance-IIA", "ground-resonance-IIB"):
+        t = {}
+        for inflow in ("momentum", "dynamic"):
+            cfg = load_config(name, [f'aero.inflow="{inflow}"'])
+            near = load_config(name, [f'aero.inflow="{inflow}"', "rotor.speed_ratio=1.01"])
+            t[inflow] = (near, analyze(cfg))
+        times: dict[str, list[float]] = {"momentum": [], "dynamic": []}
+        for _ in range(5):
+            for inflow, (near, base) in t.items():
+                times[inflow].append(median_ms(lambda c=near, g=base: analyze(c, guess=g), 10))
+        frozen, dynamic = min(times["momentum"]), min(times["dynamic"])
+        ratios.append(dynamic / frozen)
+        print(
+            f"{name + ' warm, dynamic / frozen inflow':<46} {dynamic:>10.1f} {frozen:>10.1f}"
+            f"   ratio {dynamic / frozen:.2f}"
+        )
     cfg = load_config(
         "ground-resonance-IIB", ["lag_damper.damping=3000", "lag_damper.inoperative=[1]"]
     )
