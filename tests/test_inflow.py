@@ -212,7 +212,7 @@ def test_mixed_order_modes_against_condensation() -> None:
     K = np.array([[4.0, k], [-g, 1.0]])
     dyn = mixed_order_modes(M, np.diag([0.1, tau]), K, ["x", "nu"], [1], weights=[1.0, 1.0])
     # characteristic polynomial (s^2 + 0.1 s + 4)(tau s + 1) + k g = 0
-    roots = np.roots([*np.polymul([1.0, 0.1, 4.0], [tau, 1.0]), 0.0, 0.0, 0.0, k * g])
+    roots = np.roots(np.polyadd(np.polymul([1.0, 0.1, 4.0], [tau, 1.0]), [k * g]))
     assert_allclose(np.sort_complex(dyn.eigenvalues), np.sort_complex(roots[roots.imag >= 0]))
     qs = mixed_order_modes(M, np.diag([0.1, 0.0]), K, ["x", "nu"], [1], weights=[1.0, 1.0])
     ref = second_order_modes([[1.0]], [[0.1]], [[4.0 + k * g]], ["x"])
@@ -295,3 +295,21 @@ def test_coupled_dynamic_inflow_modes_and_blocks() -> None:
         a = dyn.eigenvalues[list(dyn.labels).index(label)]
         b = frozen.eigenvalues[list(frozen.labels).index(label)]
         assert_allclose(a, b, rtol=1e-10)
+
+
+def test_cli_analyze_reports_inflow_modes(capsys: pytest.CaptureFixture[str]) -> None:
+    """`bearingless analyze` prints the inflow modes and says which model ran."""
+    import json
+
+    from bearingless.cli import main
+
+    code = main(["analyze", "air-resonance-IIA", "--set", 'aero.inflow="dynamic"', "--json"])
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    assert any("Pitt-Peters" in note for note in data["notes"])
+    labels = [m["label"] for m in data["modes"]]
+    assert "inflow" in labels
+    assert "inflow 2" in labels
+    code = main(["analyze", "nominal", "--set", "aero.apparent_mass=-1"])
+    assert code == 2
+    assert "aero.apparent_mass" in capsys.readouterr().err

@@ -198,6 +198,15 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
     model = RotorBodyModel.from_config(cfg)
     eq = solve_equilibrium(model.rotor, trim_target(cfg), guess=previous)
     Omega = model.rotor.blade.rotor_speed
+    inflow_notes: tuple[str, ...] = ()
+    if model.inflow.kind == "dynamic":
+        m0, mc, _ = model.inflow.apparent_mass
+        inflow_notes = (
+            f"dynamic inflow: Pitt-Peters states nu_0, nu_c, nu_s (apparent mass {m0:.4f}, "
+            f"{mc:.4f}; gains 4 lambda, lambda, lambda with lambda = {eq.inflow_ratio:.4f})",
+        )
+    elif model.inflow.kind == "quasi_static":
+        inflow_notes = ("quasi-static inflow: nu_0, nu_c, nu_s follow the loads instantly",)
     if model.identical:
         system, modes, variation = coupled_modes(model, eq)
         note = (
@@ -212,7 +221,7 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
             system=system,
             modes=modes,
             method="multiblade",
-            notes=(note,),
+            notes=(note, *inflow_notes),
         )
     floq = floquet_analysis(model, eq)
     failed = ", ".join(str(k) for k in cfg.lag_damper.inoperative)
@@ -230,5 +239,5 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
         system=None,
         modes=floq.modes,
         method="floquet",
-        notes=(note,),
+        notes=(note, *inflow_notes),
     )
