@@ -346,6 +346,15 @@ def test_flexbeam_convergence_failure_exits_1(capsys: Any, monkeypatch: Any) -> 
     assert_one_line_error(err, r"bearingless: numerical failure: flexbeam equilibrium did not .*")
 
 
+def test_flexbeam_takes_negative_numbers_in_scientific_notation(capsys: Any) -> None:
+    """A bare argparse reads ``-1e3`` as an option; the CLI takes it as the number."""
+    status, out, err = run(capsys, "flexbeam", "--moment", "0", "-1e3", "1E+3", "--json")
+    assert status == 0, err
+    assert json.loads(out)["tip_moment"] == [0.0, -1000.0, 1000.0]
+    status, _, err = run(capsys, "flexbeam", "--force", "-2.5e2", "-.5e1", "-1", "--json")
+    assert status == 0, err
+
+
 # ---------------------------------------------------------------------------- a real process
 
 

@@ -14,6 +14,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -887,6 +888,20 @@ def _parser() -> _Parser:
     return parser
 
 
+#: A negative number in scientific notation, which argparse mistakes for an option
+#: (its own test accepts only ``-1`` and ``-1.5``).
+_NEGATIVE_NUMBER = re.compile(r"-(\d+\.?\d*|\.\d+)[eE][+-]?\d+")
+
+
+def _shield_negative(arg: str) -> str:
+    """Return ``arg`` with a leading space if it is a negative number like ``-1e3``.
+
+    argparse takes any token containing a space as a value, and ``float(" -1e3")``
+    reads it, so ``--moment 0 -1e3 1e3`` works.
+    """
+    return " " + arg if _NEGATIVE_NUMBER.fullmatch(arg) else arg
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``bearingless`` command line.
 
@@ -900,8 +915,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         Exit status: 0 success, 1 numerical failure or unexpected error, 2 bad input.
     """
+    raw = sys.argv[1:] if argv is None else list(argv)
     try:
-        args = _parser().parse_args(argv)
+        args = _parser().parse_args([_shield_negative(a) for a in raw])
     except _UsageError as error:
         _say(f"error: {error}")
         return 2
