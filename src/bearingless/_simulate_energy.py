@@ -94,7 +94,7 @@ def flexbeam_strain_energy(model: SimulationModel, q: Array) -> Array:
     one = SimulationModel(
         rotors=model.rotors[:1], numbers=model.numbers[:1], azimuths=model.azimuths[:1],
         blades=model.blades, body=model.body, equilibrium=eq,
-        steady_torque=model.steady_torque, case=model.case,
+        steady_torque=model.steady_torque, case=model.case, inflow=model.inflow,
     )  # fmt: skip
     U = np.zeros(len(q))
     for i, qi in enumerate(np.asarray(q, dtype=float)):

@@ -9,6 +9,10 @@ directions (accelerations for the mass matrix; coordinates and rates for the
 Jacobian) cost one call of :func:`bearingless.equilibrium.blade_loads` per group of
 identical blades. The flexbeam enters the rows of a complex step through its exact
 tangent, :math:`L_{fb}(q + i h e) = L_{fb}(q) + i h K_{tip} T e`.
+
+With dynamic inflow (``aero.inflow = "dynamic"``) the residual gains the rows of the
+nonlinear hover Pitt-Peters equations (:func:`inflow_residual`), whose states
+:math:`\nu` enter the blades' airloads through :func:`bearingless.inflow.inflow_field`.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from numpy.typing import NDArray
 from .blade import BLADE_DOFS, ROTATION, TRANSLATION, HubMotion
 from .coupled import RotorBodyModel, hub_motion, steady_torque, trim_target
 from .equilibrium import Equilibrium, RotorModel, blade_loads, solve_equilibrium
+from .errors import NotImplementedAnalysisError
 from .flexbeam import FlexbeamSolution, solve_tip_pose, tip_stiffness
 from .frames import (
     angular_velocity_matrix,
@@ -32,6 +37,7 @@ from .frames import (
     vector_from_rotation,
 )
 from .fuselage import BodyModel, BodyMotion, body_loads, body_motion
+from .inflow import INFLOW_DOFS, InflowModel, inflow_field, rotor_loading
 from .multiblade import rotating_names
 
 __all__ = [
@@ -41,8 +47,11 @@ __all__ = [
     "accelerations",
     "derivatives",
     "flexbeams_at_pose",
+    "inflow_rate_factor",
+    "inflow_residual",
     "make_state",
     "mass_matrix",
+    "momentum_loading",
     "residual",
     "simulation_model",
     "solve_flexbeams",
@@ -71,6 +80,7 @@ class SimulationModel:
     equilibrium: Equilibrium  #: hover equilibrium: blade state, control input, inflow
     steady_torque: float  #: rotor torque reacted in the body [N m]
     case: str  #: ``analysis.case``
+    inflow: InflowModel  #: the inflow model ("frozen" or "dynamic")
 
     @property
     def rotor(self) -> RotorModel:
@@ -104,6 +114,23 @@ class SimulationModel:
         """Number of second-order coordinates ``6 n_blades + n_body``."""
         return 6 * self.n_blades + len(self.body_dofs)
 
+    @property
+    def inflow_active(self) -> Array:
+        """Indices into ``(nu_0, nu_c, nu_s)`` of the inflow states simulated.
+
+        None for frozen inflow; ``nu_0`` alone for the hub-fixed blade (one of ``b``
+        moving collectively, as in :func:`bearingless.inflow.hub_fixed_inflow`); all
+        three for the coupled rotor.
+        """
+        if not self.inflow.has_states:
+            return np.zeros(0, dtype=np.intp)
+        return np.arange(1 if self.n_blades == 1 else 3, dtype=np.intp)
+
+    @property
+    def inflow_dofs(self) -> tuple[str, ...]:
+        """Names of the simulated inflow states (first order, fixed frame)."""
+        return tuple(INFLOW_DOFS[i] for i in self.inflow_active)
+
 
 def simulation_model(cfg: Any, equilibrium: Equilibrium | None = None) -> SimulationModel:
     """Return the simulation model of configuration ``cfg``.
@@ -121,9 +148,24 @@ def simulation_model(cfg: Any, equilibrium: Equilibrium | None = None) -> Simula
     Returns
     -------
     SimulationModel
-        Blades, body and equilibrium.
+        Blades, body, equilibrium and inflow model.
+
+    Raises
+    ------
+    NotImplementedAnalysisError
+        For ``aero.inflow = "quasi_static"`` or dynamic inflow without apparent mass:
+        algebraic inflow states, which the integrator of ODEs does not carry.
     """
     rb = RotorBodyModel.from_config(cfg)
+    if rb.inflow.kind == "quasi_static" or (
+        rb.inflow.has_states and np.min(rb.inflow.apparent_mass) <= 0.0
+    ):
+        raise NotImplementedAnalysisError(
+            f"simulate: aero.inflow = {cfg.aero.inflow!r} with apparent masses "
+            f"{rb.inflow.apparent_mass.tolist()}: inflow without apparent mass (algebraic "
+            'inflow states) is not simulated; use aero.inflow = "dynamic" with '
+            'aero.apparent_mass = "pitt_peters", or "momentum" (frozen inflow)'
+        )
     hub_fixed = cfg.analysis.case == "hub_fixed"
     if equilibrium is None:
         target = None if hub_fixed else trim_target(cfg)
@@ -147,6 +189,7 @@ def simulation_model(cfg: Any, equilibrium: Equilibrium | None = None) -> Simula
         equilibrium=equilibrium,
         steady_torque=0.0,
         case=cfg.analysis.case,
+        inflow=rb.inflow,
     )
     return dataclasses.replace(model, steady_torque=_steady_torque(model))
 
@@ -178,15 +221,26 @@ def _rows(
     zd: Array,
     zdd: Array,
     L_fb: Array,
-) -> tuple[Array, Array]:
-    """Return the blade residual T^T (L_b - L_fb) (n, 6) and the blade's body work (n, 4).
+    nu: Array | None,
+) -> tuple[Array, Array, Array | None]:
+    """Return the blade residual, the blade's body work and its inflow loading.
+
+    ``T^T (L_b - L_fb)`` (n, 6), (n, 4) and (n, 3) (``None`` without inflow states).
 
     Every argument has a leading batch axis ``n`` (complex rows for complex-step
-    derivatives); ``L_fb`` is the flexbeam load of each row.
+    derivatives); ``L_fb`` is the flexbeam load of each row, ``nu`` (n, 3) the inflow
+    states of each row or ``None`` for frozen inflow.
     """
     eq = model.equilibrium
     motion, hub, R, V = _hub(model, psi_k, z, zd, zdd)
-    loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio, hub)
+    if nu is None:
+        loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio, hub)
+    else:
+        d_lam, gradient = inflow_field(psi_k, nu)
+        loads = blade_loads(
+            rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio + d_lam, hub,
+            inflow_gradient=gradient,
+        )  # fmt: skip
     L = np.concatenate([loads.force, loads.moment], axis=1)
     T = np.zeros((q.shape[0], 6, 6), dtype=loads.pose.H.dtype)
     T[:, 0:3, 0:3] = np.eye(3)
@@ -196,7 +250,8 @@ def _rows(
     M_P = loads.external_moment + cross(loads.pose.tip, loads.external_force)
     M = (R @ M_P[:, :, None])[:, :, 0]
     Q = np.einsum("nij,ni->nj", V, F) + np.einsum("nij,ni->nj", motion.W, M)
-    return R_blade, Q
+    ell = None if nu is None else rotor_loading(loads, rotor.blade.radius, psi_k)
+    return R_blade, Q, ell
 
 
 def _body_rows(model: SimulationModel, z: Array, zd: Array, zdd: Array) -> Array:
@@ -207,9 +262,13 @@ def _body_rows(model: SimulationModel, z: Array, zd: Array, zdd: Array) -> Array
     return np.asarray(Q + np.einsum("nij,i->nj", motion.W, torque))
 
 
+def _zeros3() -> Array:
+    return np.zeros(3)
+
+
 @dataclass(frozen=True, slots=True)
 class State:
-    """One instantaneous state: blade (nb, 6) and all four body coordinates."""
+    """One instantaneous state: blade (nb, 6), all four body coordinates, inflow (3,)."""
 
     q: Array
     qd: Array
@@ -217,6 +276,50 @@ class State:
     z: Array
     zd: Array
     zdd: Array
+    nu: Array = dataclasses.field(default_factory=_zeros3)  #: (nu_0, nu_c, nu_s) [-]
+
+
+def momentum_loading(model: SimulationModel, nu: Array) -> tuple[Array, Array]:
+    r"""Return the momentum-theory loading of the inflow states and its derivative.
+
+    Parameters
+    ----------
+    model
+        The simulation model (with inflow states).
+    nu
+        All three inflow states ``(nu_0, nu_c, nu_s)`` [-], shape (3,).
+
+    Returns
+    -------
+    g, dg
+        :math:`S R\,(2\lambda_0|\lambda_0|,\ |\lambda_0|\nu_c,\ |\lambda_0|\nu_s)` of the
+        simulated states [N m], shape (n_nu,), and its Jacobian with respect to them
+        (n_nu, n_nu) [N m].
+
+    Notes
+    -----
+    Hover Pitt-Peters with the total uniform inflow :math:`\lambda_0 = \bar\lambda +
+    \nu_0` in the mass-flow parameter (Pitt and Peters, Vertica 5, 1981). Linearized
+    about :math:`\nu = 0` it is :math:`S R\,G\,\nu`, with
+    :math:`G = \mathrm{diag}(4|\bar\lambda|, |\bar\lambda|, |\bar\lambda|)` of
+    :meth:`bearingless.inflow.InflowModel.gain`; its collective part is the
+    equilibrium's momentum relation :math:`C_T = 2\bar\lambda|\bar\lambda|`.
+    """
+    SR = model.inflow.load_scale
+    lam0 = model.equilibrium.inflow_ratio + float(nu[0])
+    sign = 1.0 if lam0 >= 0.0 else -1.0
+    m = abs(lam0)
+    g = SR * np.array([2.0 * lam0 * m, m * nu[1], m * nu[2]])
+    dg = SR * np.array([[4.0 * m, 0.0, 0.0], [sign * nu[1], m, 0.0], [sign * nu[2], 0.0, m]])
+    a = model.inflow_active
+    return g[a], dg[np.ix_(a, a)]
+
+
+def inflow_rate_factor(model: SimulationModel) -> Array:
+    r"""Return :math:`\Omega/(S R\,M)` of the simulated inflow states [1/(N m s)], (n_nu,)."""
+    inflow = model.inflow
+    a = model.inflow_active
+    return np.asarray(inflow.rotor_speed / (inflow.load_scale * inflow.apparent_mass[a]))
 
 
 def derivatives(
@@ -226,15 +329,21 @@ def derivatives(
     flex: Flexbeams,
     kinds: Sequence[str],
 ) -> tuple[Array, Array]:
-    """Return the residual ``r`` (N,) and its derivatives along ``kinds`` (N, sum of sizes).
+    r"""Return the residual ``r`` and its derivatives along ``kinds`` (rows, sum of sizes).
 
     ``kinds`` pairs a blade kind with a body kind (``("qdd", "zdd")``: the columns are
-    the accelerations in state order). Complex-step rows per blade: the base state,
-    then one row per local direction of the blade's own coordinates and the body's.
+    the accelerations in state order), ``"nu"`` adds the simulated inflow states.
+    Complex-step rows per blade: the base state, then one row per local direction of
+    the blade's own coordinates, the body's and the inflow's. The ``N = size`` rows of
+    the blades and the body are followed, with inflow states, by the rotor's inflow
+    loading :math:`\ell = (R T, -M_Y, M_X)` of the simulated states [N m]
+    (:func:`bearingless.inflow.rotor_loading`; the hub-fixed blade's times ``b``).
     """
     nb, nz = model.n_blades, len(model.body_dofs)
     N = 6 * nb + nz
     active = model.body.active
+    nu_active = model.inflow_active
+    n_nu = nu_active.size
     # local directions: (kind, index within the kind's vector, global column)
     directions: list[list[tuple[str, int, int]]] = [[] for _ in range(nb)]
     body_dirs: list[tuple[str, int, int]] = []
@@ -244,6 +353,11 @@ def derivatives(
             for k in range(nb):
                 directions[k] += [(kind, i, col + 6 * k + i) for i in range(6)]
             col += 6 * nb
+        elif kind == "nu":
+            for j, i in enumerate(nu_active):
+                for k in range(nb):
+                    directions[k].append((kind, int(i), col + j))
+            col += n_nu
         else:
             for j, i in enumerate(active):
                 dirs = (kind, int(i), col + j)
@@ -251,8 +365,9 @@ def derivatives(
                 for k in range(nb):
                     directions[k].append(dirs)
             col += nz
-    r = np.zeros(N)
-    D = np.zeros((N, col))
+    r = np.zeros(N + n_nu)
+    D = np.zeros((N + n_nu, col))
+    ell_scale = model.blades / nb  # the hub-fixed blade: one of b moving collectively
     L_fb = flex.loads
     KT = [flex.stiffness[k] @ t_matrix(s.q[k]) for k in range(nb)]
     groups: dict[int, list[int]] = {}
@@ -269,27 +384,33 @@ def derivatives(
                 "z": np.tile(s.z.astype(complex), (n, 1)),
                 "zd": np.tile(s.zd.astype(complex), (n, 1)),
                 "zdd": np.tile(s.zdd.astype(complex), (n, 1)),
+                "nu": np.tile(np.asarray(s.nu).astype(complex), (n, 1)),
             }
             for row, (kind, i, _) in enumerate(directions[k], start=1):
                 rows[kind][row, i] += 1j * _H
             fb_rows = L_fb[k] + (rows["q"] - s.q[k]) @ KT[k].T
             batches.append((rows, fb_rows, np.full(n, psi + model.azimuths[k])))
         st = {key: np.concatenate([b[0][key] for b in batches]) for key in batches[0][0]}
-        R_b, Q_b = _rows(
+        R_b, Q_b, ell_b = _rows(
             model, model.rotors[members[0]], np.concatenate([b[2] for b in batches]),
             st["q"], st["qd"], st["qdd"], st["z"], st["zd"], st["zdd"],
-            np.concatenate([b[1] for b in batches]),
+            np.concatenate([b[1] for b in batches]), st["nu"] if n_nu else None,
         )  # fmt: skip
         start = 0
         for k in members:
             n = 1 + len(directions[k])
-            Rk, Qk = R_b[start : start + n], Q_b[start : start + n, active]
+            rows_k = slice(start, start + n)
+            Rk, Qk = R_b[rows_k], Q_b[rows_k, active]
             start += n
             cols = [c for _, _, c in directions[k]]
             r[6 * k : 6 * k + 6] = Rk[0].real
             D[6 * k : 6 * k + 6, cols] = Rk[1:].imag.T / _H
-            r[6 * nb :] += Qk[0].real
-            D[6 * nb :, cols] += Qk[1:].imag.T / _H
+            r[6 * nb : N] += Qk[0].real
+            D[6 * nb : N, cols] += Qk[1:].imag.T / _H
+            if ell_b is not None:
+                ell_k = ell_scale * ell_b[rows_k][:, nu_active]
+                r[N:] += ell_k[0].real
+                D[N:, cols] += ell_k[1:].imag.T / _H
     if nz:
         n = 1 + len(body_dirs)
         rows = {key: np.tile(getattr(s, key).astype(complex), (n, 1)) for key in ("z", "zd", "zdd")}
@@ -297,8 +418,8 @@ def derivatives(
             rows[kind][row, i] += 1j * _H
         Qo = _body_rows(model, rows["z"], rows["zd"], rows["zdd"])[:, active]
         cols = [c for _, _, c in body_dirs]
-        r[6 * nb :] += Qo[0].real
-        D[6 * nb :, cols] += Qo[1:].imag.T / _H
+        r[6 * nb : N] += Qo[0].real
+        D[6 * nb : N, cols] += Qo[1:].imag.T / _H
     return r, D
 
 
@@ -317,6 +438,7 @@ def make_state(
     zd: Array | None,
     qdd: Array | None = None,
     zdd: Array | None = None,
+    nu: Array | None = None,
 ) -> State:
     nb = model.n_blades
     zeros4 = np.zeros(4)
@@ -327,7 +449,43 @@ def make_state(
     def body(x: Array | None) -> Array:
         return zeros4.copy() if x is None else np.asarray(x, dtype=float).reshape(4)
 
-    return State(blade(q), blade(qd), blade(qdd), body(z), body(zd), body(zdd))
+    nu3 = np.zeros(3) if nu is None else np.asarray(nu, dtype=float).reshape(3)
+    return State(blade(q), blade(qd), blade(qdd), body(z), body(zd), body(zdd), nu3)
+
+
+def inflow_residual(model: SimulationModel, loading: Array, nu: Array, nud: Array) -> Array:
+    r"""Return the residual of the nonlinear hover Pitt-Peters equations [N m].
+
+    Parameters
+    ----------
+    model
+        The simulation model.
+    loading
+        The rotor's inflow loading :math:`\ell = (R T, -M_Y, M_X)` of the simulated
+        states [N m], shape (n_nu,) (the last rows of :func:`derivatives`).
+    nu, nud
+        All three inflow states and their time derivatives, shape (3,) [-, 1/s].
+
+    Returns
+    -------
+    ndarray, shape (n_nu,)
+        Zero on a trajectory.
+
+    Notes
+    -----
+    In the time :math:`\bar t = \Omega t`, with :math:`\lambda_0 = \bar\lambda + \nu_0`
+    and :math:`S R = \rho\pi R^2(\Omega R)^2 R` (:mod:`bearingless.inflow`),
+
+    .. math:: M_0\frac{d\lambda_0}{d\bar t} = C_T - 2\lambda_0|\lambda_0|, \qquad
+              M_{c,s}\frac{d\nu_{c,s}}{d\bar t} = C_{c,s} - |\lambda_0|\,\nu_{c,s},
+
+    written as :math:`\ell - S R\,g(\nu) - (S R\,M/\Omega)\,\dot\nu` with
+    :math:`\ell = S R\,(C_T, C_c, C_s)` (:func:`momentum_loading`).
+    """
+    a = model.inflow_active
+    g, _ = momentum_loading(model, np.asarray(nu, dtype=float))
+    nud_a = np.asarray(nud, dtype=float)[a]
+    return np.asarray(loading - g - nud_a / inflow_rate_factor(model))
 
 
 @dataclass(frozen=True, slots=True)
@@ -400,8 +558,10 @@ def residual(
     zd: Array | None = None,
     zdd: Array | None = None,
     flexbeams: Sequence[FlexbeamSolution] | None = None,
+    nu: Array | None = None,
+    nud: Array | None = None,
 ) -> Array:
-    """Return the nonlinear residual of the simulated blades and body at one state.
+    """Return the nonlinear residual of the simulated blades, body and inflow at one state.
 
     Parameters
     ----------
@@ -416,16 +576,26 @@ def residual(
         All four body coordinates, rates and accelerations (4,); default zero.
     flexbeams
         Flexbeam solutions at ``q`` (solved here when ``None``).
+    nu, nud
+        All three inflow states ``(nu_0, nu_c, nu_s)`` and their rates (3,) [-, 1/s];
+        default zero; ignored for frozen inflow.
 
     Returns
     -------
-    ndarray, shape (size,)
+    ndarray, shape (size + n_nu,)
         Blade rows ``T^T (L_b - L_fb)`` [N, N m], blade-major, then the active body
         rows [N, N m]: the same residual as
-        :func:`bearingless.coupled.equations_of_motion` (zero on a trajectory).
+        :func:`bearingless.coupled.equations_of_motion` (zero on a trajectory); with
+        dynamic inflow then the rows of :func:`inflow_residual` [N m] of
+        :attr:`SimulationModel.inflow_dofs`.
     """
-    s = make_state(model, q, qd, z, zd, qdd, zdd)
-    return derivatives(model, psi, s, _given_or_solved(model, s.q, flexbeams), ())[0]
+    s = make_state(model, q, qd, z, zd, qdd, zdd, nu)
+    r = derivatives(model, psi, s, _given_or_solved(model, s.q, flexbeams), ())[0]
+    if not model.inflow_dofs:
+        return r
+    N = model.size
+    rates = np.zeros(3) if nud is None else np.asarray(nud, dtype=float)
+    return np.concatenate([r[:N], inflow_residual(model, r[N:], s.nu, rates)])
 
 
 def mass_matrix(
@@ -457,7 +627,7 @@ def mass_matrix(
     s = make_state(model, q, np.zeros_like(np.asarray(q)), z, None)
     nb = model.n_blades
     flex = Flexbeams((), np.zeros((nb, 6)), np.zeros((nb, 6, 6)))  # M is free of them
-    return -derivatives(model, psi, s, flex, ("qdd", "zdd"))[1]
+    return -derivatives(model, psi, s, flex, ("qdd", "zdd"))[1][: model.size]
 
 
 def accelerations(
@@ -468,6 +638,7 @@ def accelerations(
     z: Array | None = None,
     zd: Array | None = None,
     flexbeams: Sequence[FlexbeamSolution] | None = None,
+    nu: Array | None = None,
 ) -> tuple[Array, Array]:
     r"""Return the accelerations that make the residual vanish.
 
@@ -483,6 +654,8 @@ def accelerations(
         Body coordinates and rates (4,); default zero.
     flexbeams
         Flexbeam solutions at ``q`` (solved here when ``None``).
+    nu
+        Inflow states ``(nu_0, nu_c, nu_s)`` (3,) [-]; default zero.
 
     Returns
     -------
@@ -494,9 +667,10 @@ def accelerations(
     -----
     .. math:: \ddot x = M^{-1} r(q, \dot q, 0), \qquad M = -\partial R/\partial\ddot x.
     """
-    s = make_state(model, q, qd, z, zd)
+    s = make_state(model, q, qd, z, zd, nu=nu)
     r, A = derivatives(model, psi, s, _given_or_solved(model, s.q, flexbeams), ("qdd", "zdd"))
-    x = np.linalg.solve(A, -r)
+    N = model.size
+    x = np.linalg.solve(A[:N], -r[:N])
     zdd = np.zeros(4)
     zdd[model.body.active] = x[6 * model.n_blades :]
     return x[: 6 * model.n_blades].reshape(model.n_blades, 6), zdd

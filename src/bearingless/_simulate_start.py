@@ -7,17 +7,25 @@ Private to :mod:`bearingless.simulate`, which re-exports the public names
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.integrate
 from numpy.typing import NDArray
 
-from ._simulate_model import SimulationModel, State, derivatives, flexbeams_at_pose
+from ._simulate_model import (
+    SimulationModel,
+    State,
+    derivatives,
+    flexbeams_at_pose,
+    inflow_rate_factor,
+    momentum_loading,
+)
 from .blade import BLADE_DOFS
 from .errors import ConvergenceError
 from .fuselage import BODY_DOFS
+from .inflow import INFLOW_DOFS
 from .multiblade import inverse_multiblade_matrix, multiblade_derivatives, multiblade_names
 
 if TYPE_CHECKING:
@@ -40,10 +48,35 @@ class Disturbance:
     zd: Array  #: body rates (4,) [m/s, rad/s]
     description: str  #: what was disturbed, for reports
     psi0: float = 0.0  #: azimuth of blade 1 at t = 0 [rad]
+    #: inflow states (nu_0, nu_c, nu_s) (3,) [-]; zero (the equilibrium inflow) unless
+    #: a mode of a dynamic-inflow analysis carries them
+    nu: Array = field(default_factory=lambda: np.zeros(3))
 
 
 def _is_angle(name: str) -> bool:
     return name.split("_")[0].split("[")[0] in _ANGLE_NAMES
+
+
+def _split_inflow(
+    model: SimulationModel, x: Array, names: Sequence[str]
+) -> tuple[Array, tuple[str, ...], Array]:
+    """Return the mode's coordinates without its inflow states, their names, and ``nu``.
+
+    The inflow states of a dynamic-inflow analysis are fixed-frame coordinates, the
+    same in the simulation; a mode of a frozen-inflow analysis leaves them at zero.
+    """
+    nu = np.zeros(3)
+    keep = [i for i, name in enumerate(names) if name not in INFLOW_DOFS]
+    for i, name in enumerate(names):
+        if name in INFLOW_DOFS:
+            if name not in model.inflow_dofs:
+                raise ValueError(
+                    f"mode coordinate {name!r}: the simulation model has the inflow states "
+                    f"{model.inflow_dofs} (inflow model {model.inflow.kind!r}); analyse "
+                    "the configuration that is simulated"
+                )
+            nu[INFLOW_DOFS.index(name)] = x[i]
+    return x[keep], tuple(names[i] for i in keep), nu
 
 
 def _fixed_frame_to_rotating(
@@ -96,7 +129,8 @@ def mode_disturbance(
     Returns
     -------
     Disturbance
-        :math:`x_0 = \mathrm{Re}(a v)`, :math:`\dot x_0 = \mathrm{Re}(a s v)`, mapped to
+        :math:`x_0 = \mathrm{Re}(a v)`, :math:`\dot x_0 = \mathrm{Re}(a s v)` (the
+        inflow states, first order, take their part of :math:`x_0`), mapped to
         the rotating blades by :math:`q = T(\psi_0) x`, :math:`\dot q = T\dot x + \Omega
         T' x` (:func:`bearingless.multiblade.multiblade_derivatives`) for fixed-frame
         modes: the start of the linear system's free motion in that mode alone.
@@ -119,11 +153,12 @@ def mode_disturbance(
     v = modes.vectors[:, j]
     s = complex(modes.eigenvalues[j])
     if len({id(rotor) for rotor in model.rotors}) > 1:
-        q, qd, z, zd = _floquet_start(model, s, amplitude, psi0)
+        q, qd, z, zd, nu = _floquet_start(model, s, amplitude, psi0)
     else:
         peak = max((abs(v[i]) for i, n in enumerate(names) if _is_angle(n)), default=0.0)
         a = amplitude / (peak or float(np.max(np.abs(v))))
-        x, xd = (a * v).real, (a * s * v).real
+        x, names, nu = _split_inflow(model, (a * v).real, names)
+        xd, _, _ = _split_inflow(model, (a * s * v).real, modes.dof_names)
         if tuple(names) == BLADE_DOFS:
             if model.n_blades != 1:
                 raise ValueError(
@@ -141,6 +176,7 @@ def mode_disturbance(
         zd=zd,
         description=f"mode {label!r}, amplitude {amplitude:g} rad",
         psi0=psi0,
+        nu=nu,
     )
 
 
@@ -149,9 +185,13 @@ def periodic_system(model: SimulationModel, psi0: float) -> Callable[[float], Ar
 
     The loads depend on the azimuth through ``R3(psi_k)`` only, so that ``M, C, K`` are
     trigonometric polynomials of degree 2 in ``psi`` (:mod:`bearingless.coupled`): eight
-    samples give them exactly, and ``J = [[0, I], [-M^-1 K, -M^-1 C]]`` follows.
+    samples give them exactly, and ``J = [[0, I], [-M^-1 K, -M^-1 C]]`` follows. With
+    inflow states, the derivatives of the inflow loading (degree 2 as well: a blade
+    load turned by ``R3(psi_k)``, of inflow turned by it) give the inflow rows
+    ``Omega/(S R M) (dl - S R G)`` and the blade rows gain ``-M^-1 K_x,nu``.
     """
     N, nb = model.size, model.n_blades
+    n_nu = len(model.inflow_dofs)
     n_psi = 8
     q_eq = np.tile(model.equilibrium.q, (nb, 1))
     flex = flexbeams_at_pose(model, q_eq, (model.equilibrium.flexbeam,) * nb)
@@ -160,18 +200,27 @@ def periodic_system(model: SimulationModel, psi0: float) -> Callable[[float], Ar
     samples = []
     for psi in 2.0 * np.pi * np.arange(n_psi) / n_psi:
         _, A = derivatives(model, psi, eq_state, flex, ("qdd", "zdd"))
-        _, KC = derivatives(model, psi, eq_state, flex, ("q", "z", "qd", "zd"))
+        _, KC = derivatives(model, psi, eq_state, flex, ("q", "z", "qd", "zd", "nu"))
         samples.append(np.concatenate([A, KC], axis=1))
     coef = np.fft.rfft(np.array(samples), axis=0) / n_psi
     harmonics = np.arange(coef.shape[0])
     weight = np.where((harmonics == 0) | (harmonics == n_psi // 2), 1.0, 2.0)
     Omega = model.rotor_speed
 
+    n = 2 * N + n_nu
+    gain = momentum_loading(model, np.zeros(3))[1] if n_nu else np.zeros((0, 0))
+    rate = inflow_rate_factor(model) if n_nu else np.zeros(0)
+
     def J(t: float) -> Array:
         AKC = np.einsum("h,hij->ij", weight * np.exp(1j * harmonics * (psi0 + Omega * t)), coef)
-        out = np.zeros((2 * N, 2 * N))
-        out[:N, N:] = np.eye(N)
-        out[N:] = -np.linalg.solve(AKC.real[:, :N], AKC.real[:, N:])
+        AKC = AKC.real
+        out = np.zeros((n, n))
+        out[:N, N : 2 * N] = np.eye(N)
+        out[N : 2 * N] = -np.linalg.solve(AKC[:N, :N], AKC[:N, N:])
+        if n_nu:
+            dl = AKC[N:, N:].copy()
+            dl[:, 2 * N :] -= gain
+            out[2 * N :] = rate[:, None] * dl
         return out
 
     return J
@@ -179,7 +228,7 @@ def periodic_system(model: SimulationModel, psi0: float) -> Callable[[float], Ar
 
 def _floquet_start(
     model: SimulationModel, s: complex, amplitude: float, psi0: float
-) -> tuple[Array, Array, Array, Array]:
+) -> tuple[Array, Array, Array, Array, Array]:
     r"""Return the state of a Floquet solution at ``t = 0`` for the exponent nearest ``s``.
 
     The monodromy matrix :math:`\Phi(T)` of the linearization (DOP853, ``rtol =
@@ -189,7 +238,7 @@ def _floquet_start(
     modes through the harmonics it leaves out; this start excites the one mode alone.
     """
     J = periodic_system(model, psi0)
-    n = 2 * model.size
+    n = 2 * model.size + len(model.inflow_dofs)
     period = 2.0 * np.pi / model.rotor_speed
     sol = scipy.integrate.solve_ivp(
         lambda t, x: (J(t) @ x.reshape(n, n)).ravel(), (0.0, period), np.eye(n).ravel(),
@@ -206,8 +255,10 @@ def _floquet_start(
     i_peak = angles[int(np.argmax(np.abs(fixed[angles])))]
     x = (amplitude * v * abs(fixed[i_peak]) / fixed[i_peak] / abs(fixed[i_peak])).real
     z, zd = np.zeros(4), np.zeros(4)
-    z[model.body.active], zd[model.body.active] = x[6 * b : N], x[N + 6 * b :]
-    return x[: 6 * b].reshape(b, 6), x[N : N + 6 * b].reshape(b, 6), z, zd
+    z[model.body.active], zd[model.body.active] = x[6 * b : N], x[N + 6 * b : 2 * N]
+    nu = np.zeros(3)
+    nu[model.inflow_active] = x[2 * N :]
+    return x[: 6 * b].reshape(b, 6), x[N : N + 6 * b].reshape(b, 6), z, zd, nu
 
 
 def rate_disturbance(

@@ -11,10 +11,24 @@ linearization), integrated from a disturbed equilibrium.
 * The flexbeam is the massless nonlinear element of the model: at every evaluation, its
   exact static equilibrium for the blade's tip pose
   (:func:`bearingless.flexbeam.solve_tip_pose`), warm-started from the last one.
-* Control systems, lag dampers, quasi-steady aerodynamics with the inflow and the
-  control input frozen at their equilibrium values ([H79]), fuselage and landing gear,
-  gravity: the loads of :func:`bearingless.equilibrium.blade_loads` and
-  :mod:`bearingless.fuselage` at the instantaneous state.
+* Control systems, lag dampers, quasi-steady aerodynamics with the control input
+  frozen at its equilibrium value, fuselage and landing gear, gravity: the loads of
+  :func:`bearingless.equilibrium.blade_loads` and :mod:`bearingless.fuselage` at the
+  instantaneous state.
+* The inflow frozen at its equilibrium value ([H79]; ``aero.inflow = "momentum"`` or a
+  number) or, with ``aero.inflow = "dynamic"``, the Pitt-Peters states
+  :math:`\nu = (\nu_0, \nu_c, \nu_s)` (:mod:`bearingless.inflow`) as first-order
+  states of the nonlinear hover equations, in the time :math:`\bar t = \Omega t`,
+
+  .. math:: M_0\frac{d\lambda_0}{d\bar t} = C_T - 2\lambda_0|\lambda_0|, \qquad
+            M_{c,s}\frac{d\nu_{c,s}}{d\bar t} = C_{c,s} - |\lambda_0|\,\nu_{c,s},
+
+  :math:`\lambda_0 = \bar\lambda + \nu_0`, the loading :math:`(C_T, C_c, C_s)` that
+  of :func:`bearingless.inflow.rotor_loading` summed over the blades at their azimuths
+  over :math:`\rho\pi R^2(\Omega R)^2 R`; linearized, the ``G`` of the eigen-analysis.
+  The hub-fixed blade carries :math:`\nu_0` alone, its thrust taken ``b`` times (as
+  :func:`bearingless.inflow.hub_fixed_inflow`). ``"quasi_static"`` inflow (no
+  apparent mass: algebraic states) is refused.
 * The hub-fixed case simulates one blade on a hub turning at ``Omega`` (the blades do
   not interact); the coupled cases all ``b`` blades with the active body coordinates.
 
@@ -61,7 +75,9 @@ from ._simulate_model import (
     accelerations,
     derivatives,
     flexbeams_at_pose,
+    inflow_rate_factor,
     mass_matrix,
+    momentum_loading,
     residual,
     simulation_model,
     solve_flexbeams,
@@ -111,12 +127,13 @@ _RECENT = 6  # solved poses kept: the three stages of a step, the step before
 
 
 class _Integrand:
-    """Right-hand side and Jacobian of ``y' = f(t, y)``, ``y = (q - q_eq, z, qd, zd)``.
+    """Right-hand side and Jacobian of ``y' = f(t, y)``, ``y = (q - q_eq, z, qd, zd, nu)``.
 
     The blade coordinates are integrated as departures from the equilibrium, so the
-    tolerances refer to the motion, not to the static deflection. The flexbeam
-    solutions of the last pose are kept: a Jacobian at an evaluated point reuses them,
-    every new pose starts its Newton iteration from them.
+    tolerances refer to the motion, not to the static deflection; ``nu`` are the
+    simulated inflow states (none for frozen inflow). The flexbeam solutions of the
+    last pose are kept: a Jacobian at an evaluated point reuses them, every new pose
+    starts its Newton iteration from them.
     """
 
     def __init__(self, model: SimulationModel, psi0: float) -> None:
@@ -124,6 +141,8 @@ class _Integrand:
         self.psi0 = psi0
         self.nb = model.n_blades
         self.N = model.size
+        self.n_nu = len(model.inflow_dofs)
+        self.nu_rate = inflow_rate_factor(model) if self.n_nu else np.zeros(0)
         self.q_eq = np.tile(model.equilibrium.q, (self.nb, 1))
         self.flex = flexbeams_at_pose(model, self.q_eq, (model.equilibrium.flexbeam,) * self.nb)
         self._pose_key = self.q_eq.tobytes()
@@ -131,17 +150,18 @@ class _Integrand:
         self.pose_unit = np.array([model.rotor.flexbeam.length] * 3 + [1.0] * 3)
         self.tangent_reuses = 0
         self._accel_key = b""
-        self._accel: tuple[Array, Array] = (np.zeros(0), np.zeros((0, 0)))
+        self._accel: tuple[Array, Array, Array] = (np.zeros(0), np.zeros(0), np.zeros((0, 0)))
         self.flexbeam_solves = 0
 
-    def unpack(self, y: Array) -> tuple[Array, Array, Array, Array]:
+    def unpack(self, y: Array) -> tuple[Array, Array, Array, Array, Array]:
         nb, N, active = self.nb, self.N, self.model.body.active
         q = self.q_eq + y[: 6 * nb].reshape(nb, 6)
         qd = y[N : N + 6 * nb].reshape(nb, 6)
-        z, zd = np.zeros(4), np.zeros(4)
+        z, zd, nu = np.zeros(4), np.zeros(4), np.zeros(3)
         z[active] = y[6 * nb : N]
         zd[active] = y[N + 6 * nb : 2 * N]
-        return q, qd, z, zd
+        nu[self.model.inflow_active] = y[2 * N :]
+        return q, qd, z, zd, nu
 
     def flexbeams(self, q: Array) -> Flexbeams:
         """Return the flexbeam loads at the poses ``q``, reusing recent solutions.
@@ -167,34 +187,50 @@ class _Integrand:
         self._pose_key = key
         return self.flex
 
-    def accelerations(self, t: float, y: Array) -> tuple[Array, Array]:
-        """Return the accelerations (N,) and ``A = dR/d(accelerations)`` at ``(t, y)``."""
+    def accelerations(self, t: float, y: Array) -> tuple[Array, Array, Array]:
+        r"""Return the accelerations (N,), the inflow rates (n_nu,) and ``A`` at ``(t, y)``.
+
+        ``A = dR/d(accelerations)`` (N, N). The inflow rates are those of the hover
+        Pitt-Peters equations (:func:`bearingless._simulate_model.inflow_residual`),
+        :math:`\dot\nu = \Omega/(S R M)\,(\ell - S R\,g(\nu))`; the airloads do not
+        depend on the accelerations, so that they follow from the same evaluation.
+        """
         key = y.tobytes() + np.float64(t).tobytes()
         if key != self._accel_key:
-            q, qd, z, zd = self.unpack(y)
-            s = State(q, qd, np.zeros_like(q), z, zd, np.zeros(4))
+            q, qd, z, zd, nu = self.unpack(y)
+            s = State(q, qd, np.zeros_like(q), z, zd, np.zeros(4), nu)
             psi = self.psi0 + self.model.rotor_speed * t
             r, A = derivatives(self.model, psi, s, self.flexbeams(q), ("qdd", "zdd"))
-            self._accel = (np.linalg.solve(A, -r), A)
+            N = self.N
+            nud = np.zeros(0)
+            if self.n_nu:
+                nud = self.nu_rate * (r[N:] - momentum_loading(self.model, nu)[0])
+            self._accel = (np.linalg.solve(A[:N], -r[:N]), nud, A[:N])
             self._accel_key = key
         return self._accel
 
     def fun(self, t: float, y: Array) -> Array:
-        x, _ = self.accelerations(t, y)
-        return np.concatenate([y[self.N :], x])
+        x, nud, _ = self.accelerations(t, y)
+        return np.concatenate([y[self.N : 2 * self.N], x, nud])
 
     def jac(self, t: float, y: Array) -> Array:
-        nb, N = self.nb, self.N
-        q, qd, z, zd = self.unpack(y)
-        x, A = self.accelerations(t, y)
+        nb, N, n_nu = self.nb, self.N, self.n_nu
+        q, qd, z, zd, nu = self.unpack(y)
+        x, _, A = self.accelerations(t, y)
         zdd = np.zeros(4)
         zdd[self.model.body.active] = x[6 * nb :]
-        s = State(q, qd, x[: 6 * nb].reshape(nb, 6), z, zd, zdd)
+        s = State(q, qd, x[: 6 * nb].reshape(nb, 6), z, zd, zdd, nu)
         psi = self.psi0 + self.model.rotor_speed * t
-        _, KC = derivatives(self.model, psi, s, self.flexbeams(q), ("q", "z", "qd", "zd"))
-        J = np.zeros((2 * N, 2 * N))
-        J[:N, N:] = np.eye(N)
-        J[N:] = -np.linalg.solve(A, KC)
+        kinds = ("q", "z", "qd", "zd", "nu")
+        _, D = derivatives(self.model, psi, s, self.flexbeams(q), kinds)
+        n = 2 * N + n_nu
+        J = np.zeros((n, n))
+        J[:N, N : 2 * N] = np.eye(N)
+        J[N : 2 * N] = -np.linalg.solve(A, D[:N])
+        if n_nu:
+            dl = D[N:].copy()
+            dl[:, 2 * N :] -= momentum_loading(self.model, nu)[1]
+            J[2 * N :] = self.nu_rate[:, None] * dl
         return J
 
 
@@ -202,8 +238,8 @@ class _Integrand:
 class _Coordinates:
     """Coordinates ``c`` of the state, ``y = diag(unit) V c``, slow block first."""
 
-    unit: Array  #: (2N,) scale of each state [m, rad, m/s, rad/s]
-    V: Array  #: (2N, 2N) basis of the slow and the fast invariant subspace
+    unit: Array  #: (2N + n_nu,) scale of each state [m, rad, m/s, rad/s, -]
+    V: Array  #: (2N + n_nu, 2N + n_nu) basis of the slow and the fast invariant subspace
     V_inv: Array  #: its inverse
     n_slow: int  #: dimension of the slow subspace
     fast_block: Array  #: the fast block of V^-1 J V (its linear dynamics)
@@ -220,19 +256,20 @@ def _separated_coordinates(model: SimulationModel, J: Array, unit: Array) -> _Co
     """Return coordinates separating the flexbeam translation modes from the rest.
 
     The fast modes are those whose weighted displacement is mostly blade translation
-    ``u, v, w`` (over ``l``; angles in rad, body translations over ``R``), and every
-    mode at least as fast as the slowest of them. An ordered real Schur form of the
-    scaled Jacobian, block-diagonalized by a Sylvester equation (the two spectra are
-    well apart), gives the two invariant subspaces.
+    ``u, v, w`` (over ``l``; angles and inflow states in rad, body translations over
+    ``R``), and every mode at least as fast as the slowest of them. An ordered real
+    Schur form of the scaled Jacobian, block-diagonalized by a Sylvester equation (the
+    two spectra are well apart), gives the two invariant subspaces.
     """
     n = J.shape[0]
-    N = n // 2
+    N = model.size
     Js = J * unit[None, :] / unit[:, None]
     lam, vec = np.linalg.eig(Js)
-    blade_translation = np.zeros(N, dtype=bool)
+    shape = np.r_[np.arange(N), np.arange(2 * N, n)]  # displacements and inflow
+    blade_translation = np.zeros(shape.size, dtype=bool)
     for k in range(model.n_blades):
         blade_translation[6 * k : 6 * k + 3] = True
-    content = np.abs(vec[:N]) ** 2
+    content = np.abs(vec[shape]) ** 2
     share = content[blade_translation].sum(0) / content.sum(0)
     fast_modes = share > 0.5
     cutoff = float(np.min(np.abs(lam[fast_modes]), initial=np.inf)) * (1.0 - 1e-9)
@@ -273,7 +310,10 @@ def _on_slow_manifold(
 
 
 def _motion_scale(model: SimulationModel, d: Disturbance) -> float:
-    """Return the disturbance as one angle [rad]: translations over l or R, rates over Omega."""
+    """Return the disturbance as one angle [rad]: translations over l or R, rates over Omega.
+
+    An inflow state counts as an angle: ``nu`` is the induced velocity over ``Omega R``.
+    """
     Omega = model.rotor_speed
     length, radius = model.rotor.flexbeam.length, model.rotor.blade.radius
     parts = [
@@ -285,6 +325,7 @@ def _motion_scale(model: SimulationModel, d: Disturbance) -> float:
         np.abs(d.zd[2:]) / Omega,
         np.abs(d.z[:2]) / radius,
         np.abs(d.zd[:2]) / (Omega * radius),
+        np.abs(d.nu),
     ]
     return float(max(np.max(p, initial=0.0) for p in parts))
 
@@ -362,17 +403,18 @@ def simulate(
             f"disturbance of {disturbance.q.shape[0]} blades for a model of {nb} blades"
         )
     Omega = model.rotor_speed
-    active = model.body.active
+    active, nu_active = model.body.active, model.inflow_active
     f = _Integrand(model, disturbance.psi0)
     y0 = np.concatenate(
         [disturbance.q.ravel(), disturbance.z[active], disturbance.qd.ravel(),
-         disturbance.zd[active]]
+         disturbance.zd[active], disturbance.nu[nu_active]]
     )  # fmt: skip
     a = _motion_scale(model, disturbance) or 1e-6
     length, radius = model.rotor.flexbeam.length, model.rotor.blade.radius
     unit_q = np.r_[np.tile([length] * 3 + [1.0] * 3, nb), np.array([radius, radius, 1, 1])[active]]
-    unit = a * np.r_[unit_q, Omega * unit_q]
-    coords = _separated_coordinates(model, f.jac(0.0, np.zeros(2 * N)), unit)
+    unit = a * np.r_[unit_q, Omega * unit_q, np.ones(nu_active.size)]
+    n_y = unit.size
+    coords = _separated_coordinates(model, f.jac(0.0, np.zeros(n_y)), unit)
     k = coords.n_slow
     y0 = _on_slow_manifold(f.fun, coords, y0)
 
@@ -383,7 +425,7 @@ def simulate(
         J = f.jac(t, coords.to_state(c))
         return np.asarray(coords.V_inv @ ((J * unit[None, :] / unit[:, None]) @ coords.V))
 
-    atol = np.r_[np.full(k, rtol), np.full(2 * N - k, max(rtol, FAST_TOLERANCE))]
+    atol = np.r_[np.full(k, rtol), np.full(n_y - k, max(rtol, FAST_TOLERANCE))]
     period = 2.0 * np.pi / Omega
     n_out = round(revolutions * samples_per_revolution)
     t_eval = np.arange(n_out + 1) * period / samples_per_revolution
@@ -404,7 +446,9 @@ def simulate(
     qd = Y[:, N : N + 6 * nb].reshape(n_t, nb, 6)
     z, zd = np.zeros((n_t, 4)), np.zeros((n_t, 4))
     z[:, active] = Y[:, 6 * nb : N]
-    zd[:, active] = Y[:, N + 6 * nb :]
+    zd[:, active] = Y[:, N + 6 * nb : 2 * N]
+    nu = np.zeros((n_t, 3))
+    nu[:, nu_active] = Y[:, 2 * N :]
     logger.info(
         "simulate: %g revolutions, %d evaluations, %d Jacobians, %d flexbeam solves, %.2f s",
         revolutions, sol.nfev, sol.njev, f.flexbeam_solves, seconds,
@@ -418,6 +462,7 @@ def simulate(
         qd=qd,
         z=z,
         zd=zd,
+        nu=nu,
         rtol=rtol,
         fast_cutoff=coords.cutoff,
         method=method,
@@ -445,6 +490,7 @@ class Simulation:
     qd: Array  #: (n, n_blades, 6) blade rates [m/s, rad/s]
     z: Array  #: (n, 4) all body coordinates (suppressed ones zero) [m, rad]
     zd: Array  #: (n, 4) body rates [m/s, rad/s]
+    nu: Array  #: (n, 3) inflow states nu_0, nu_c, nu_s (not simulated ones zero) [-]
     rtol: float  #: relative tolerance of the integrator [-]
     fast_cutoff: float  #: slowest modal frequency left to the integrator's damping [rad/s]
     method: str  #: the solve_ivp method
@@ -468,10 +514,12 @@ class Simulation:
         dict
             ``disturbance`` (description), ``revolutions``, ``method``, ``rtol``,
             ``fast_cutoff [rad/s]``, ``evaluations``, ``jacobians``, ``decompositions``,
-            ``flexbeam_solves``, ``flexbeam_reuses``, ``seconds``.
+            ``flexbeam_solves``, ``flexbeam_reuses``, ``seconds``, and ``inflow``: the
+            model kind and its simulated states.
         """
         return {
             "disturbance": self.disturbance.description,
+            "inflow": {"kind": self.model.inflow.kind, "states": list(self.model.inflow_dofs)},
             "revolutions": float(f"{self.revolutions[-1]:.12g}"),
             "method": self.method,
             "rtol": self.rtol,
@@ -500,12 +548,16 @@ class Simulation:
         Returns
         -------
         names, Y
-            :attr:`SimulationModel.dofs` and ``Y`` of shape (len(names), n) [m, rad].
+            :attr:`SimulationModel.dofs`, then the simulated inflow states
+            (:attr:`SimulationModel.inflow_dofs`, fixed frame), and ``Y`` of shape
+            (len(names), n) [m, rad, -].
         """
         n = self.t.size
         blades = self.perturbation().reshape(n, -1)
         body = self.z[:, self.model.body.active]
-        return self.model.dofs, np.asarray(np.concatenate([blades, body], axis=1).T)
+        nu = self.nu[:, self.model.inflow_active]
+        names = self.model.dofs + self.model.inflow_dofs
+        return names, np.asarray(np.concatenate([blades, body, nu], axis=1).T)
 
     def fixed_frame_response(self) -> tuple[tuple[str, ...], Array]:
         """Return the departure from the equilibrium in multiblade and body coordinates.
@@ -513,8 +565,9 @@ class Simulation:
         Returns
         -------
         names, Y
-            ``zeta_0, zeta_1c, ...`` (:func:`bearingless.multiblade.multiblade_names`)
-            then the active body coordinates; ``Y`` (len(names), n) [m, rad].
+            ``zeta_0, zeta_1c, ...`` (:func:`bearingless.multiblade.multiblade_names`),
+            the active body coordinates, then the simulated inflow states; ``Y``
+            (len(names), n) [m, rad, -]: the coordinates of the coupled eigen-analysis.
 
         Raises
         ------
@@ -532,8 +585,9 @@ class Simulation:
             [inverse_multiblade_matrix(p, b, 6) @ row for p, row in zip(self.psi, dq, strict=True)]
         )
         body = self.z[:, self.model.body.active]
-        names = multiblade_names(BLADE_DOFS, b) + self.model.body_dofs
-        return names, np.asarray(np.concatenate([X, body], axis=1).T)
+        nu = self.nu[:, self.model.inflow_active]
+        names = multiblade_names(BLADE_DOFS, b) + self.model.body_dofs + self.model.inflow_dofs
+        return names, np.asarray(np.concatenate([X, body, nu], axis=1).T)
 
     def table(self) -> tuple[tuple[str, ...], list[list[float]]]:
         """Return the time histories as a table (the CSV of ``bearingless simulate``).
@@ -542,17 +596,20 @@ class Simulation:
         -------
         header, rows
             Columns ``t [s], psi [rad]``, every blade coordinate (``zeta[1]``, ...,
-            absolute values including the equilibrium) [m, rad] and the active body
-            coordinates [m, rad]; one row per sample.
+            absolute values including the equilibrium) [m, rad], the active body
+            coordinates [m, rad] and the simulated inflow states (perturbations
+            ``nu_0, nu_c, nu_s`` of the inflow ratio) [-]; one row per sample.
         """
         n = self.t.size
+        m = self.model
         data = np.column_stack(
-            [self.t, self.psi, self.q.reshape(n, -1), self.z[:, self.model.body.active]]
-        )
-        return ("t", "psi", *self.model.dofs), data.tolist()
+            [self.t, self.psi, self.q.reshape(n, -1), self.z[:, m.body.active],
+             self.nu[:, m.inflow_active]]
+        )  # fmt: skip
+        return ("t", "psi", *m.dofs, *m.inflow_dofs), data.tolist()
 
     def plot(self, identification: Identification | None = None) -> Figure:
-        r"""Return a figure of the transient: lag, flap, pitch per blade, the body.
+        r"""Return a figure of the transient: lag, flap, pitch per blade, body, inflow.
 
         Parameters
         ----------
@@ -571,7 +628,8 @@ class Simulation:
         rev = self.revolutions
         panels = [("zeta", "lag"), ("beta", "flap"), ("theta", "pitch")]
         n_body = len(self.model.body_dofs)
-        rows = len(panels) + (1 if n_body else 0) + (1 if identification is not None else 0)
+        n_nu = len(self.model.inflow_dofs)
+        rows = len(panels) + (n_body > 0) + (n_nu > 0) + (identification is not None)
         fig = Figure(figsize=(8.0, 1.9 * rows + 0.6), layout="constrained")
         axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
         for ax, (dof, name) in zip(axes, panels, strict=False):
@@ -589,6 +647,13 @@ class Simulation:
                 ax.plot(rev, self.z[:, j], lw=1.0, label=f"{name} [{unit}]")
             ax.set_ylabel("body")
             ax.legend(loc="upper right", fontsize="small", ncol=n_body)
+            row += 1
+        if n_nu:
+            ax = axes[row]
+            for j, name in zip(self.model.inflow_active, self.model.inflow_dofs, strict=True):
+                ax.plot(rev, self.nu[:, j], lw=1.0, label=name)
+            ax.set_ylabel("inflow [-]")
+            ax.legend(loc="upper right", fontsize="small", ncol=n_nu)
             row += 1
         if identification is not None:
             ax = axes[row]
