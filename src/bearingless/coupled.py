@@ -36,8 +36,7 @@ reconstructed exactly from eight azimuth samples.
 from __future__ import annotations
 
 import dataclasses
-import functools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -113,8 +112,10 @@ class RotorBodyModel:
         """
         rotor = RotorModel.from_config(cfg)
         failed = set(cfg.lag_damper.inoperative)
-        no_damper = dataclasses.replace(rotor.control, lag_damping=0.0, lag_stiffness=0.0)
-        broken = dataclasses.replace(rotor, control=no_damper)
+        broken = rotor
+        if failed:
+            no_damper = dataclasses.replace(rotor.control, lag_damping=0.0, lag_stiffness=0.0)
+            broken = dataclasses.replace(rotor, control=no_damper)
         blades = tuple(broken if k in failed else rotor for k in range(1, rotor.blade.blades + 1))
         inflow = InflowModel.from_config(cfg, rotor.blade.radius, rotor.blade.rotor_speed)
         return cls(rotor=rotor, blades=blades, body=BodyModel.from_config(cfg), inflow=inflow)
@@ -346,19 +347,19 @@ def _steady_torque(model: RotorBodyModel, eq: Equilibrium) -> float:
 
 
 def _blade_rows(
-    model: RotorBodyModel, blades: list[int], eq: Equilibrium, psi: float
+    model: RotorBodyModel, rotor: RotorModel, azimuths: Array, eq: Equilibrium
 ) -> tuple[Array, Array, Array, Array]:
-    """Complex-step derivatives of the loads of ``blades`` (one model) and their body work.
+    """Complex-step derivatives of the loads of blades of one model and their body work.
 
-    Returns ``dL`` (len, 6, n) of the blade-side loads, ``dQ`` (len, 4, n) of the body
-    generalized force, ``dl`` (len, 3, n) of the blades' inflow loading
+    ``azimuths`` (nk,) are the blades' azimuths psi_k (any blades, any rotor azimuths).
+    Returns ``dL`` (nk, 6, n) of the blade-side loads, ``dQ`` (nk, 4, n) of the body
+    generalized force, ``dl`` (nk, 3, n) of the blades' inflow loading
     (:func:`bearingless.inflow.rotor_loading`) and the blades' ``T`` matrix. Columns:
     q, qd, qdd of the blade (6 each), z, zd, zdd of the body (4 each), then with inflow
-    states nu_0, nu_c, nu_s (n = 33; else n = 30). All blades of one model go through
-    one batched evaluation of the loads.
+    states nu_0, nu_c, nu_s (n = 33; else n = 30). All go through one batched
+    evaluation of the loads.
     """
-    rotor = model.blades[blades[0]]
-    nk, n = len(blades), 33 if model.inflow.has_states else 30
+    nk, n = len(azimuths), 33 if model.inflow.has_states else 30
     E6 = 1j * _H * np.eye(6)
     E4 = 1j * _H * np.eye(4)
     q = np.broadcast_to(eq.q, (n, 6)).astype(complex)
@@ -377,7 +378,7 @@ def _blade_rows(
     def tile(x: Array) -> Array:
         return np.tile(x, (nk, 1))
 
-    psi_k = np.repeat(psi + 2.0 * np.pi * np.asarray(blades) / model.b, n)
+    psi_k = np.repeat(np.asarray(azimuths, dtype=float), n)
     motion, hub, R, V = _hub_motion(model, psi_k, tile(z), tile(zd), tile(zdd))
     lam: Array | float = eq.inflow_ratio
     inflow: dict[str, Array] = {}
@@ -430,8 +431,13 @@ def _body_derivative(model: RotorBodyModel) -> Array:
     return out
 
 
+def _body_rows(model: RotorBodyModel, eq: Equilibrium) -> Array:
+    """Return the body's own and the anti-torque's derivatives (4, 12): psi-independent."""
+    return _body_derivative(model) + _anti_torque_derivative(model, eq)
+
+
 def rotating_frame_system(
-    model: RotorBodyModel, eq: Equilibrium, psi: float
+    model: RotorBodyModel, eq: Equilibrium, psi: float, body_rows: Array | None = None
 ) -> tuple[Array, Array, Array]:
     """Return the exact rotating-frame ``M, C, K`` of the rotor-body system at azimuth ``psi``.
 
@@ -443,6 +449,9 @@ def rotating_frame_system(
         The hover equilibrium of the blades (body at rest).
     psi
         Azimuth of blade 1 [rad].
+    body_rows
+        The azimuth-independent body terms, when already computed for this
+        equilibrium (internal; ``None`` computes them).
 
     Returns
     -------
@@ -451,20 +460,50 @@ def rotating_frame_system(
         :attr:`RotorBodyModel.dofs`; the inflow rows are first order
         (:mod:`bearingless.inflow`).
     """
+    return rotating_frame_systems(model, eq, [psi], body_rows)[0]
+
+
+def rotating_frame_systems(
+    model: RotorBodyModel,
+    eq: Equilibrium,
+    psis: Sequence[float],
+    body_rows: Array | None = None,
+) -> list[tuple[Array, Array, Array]]:
+    """Return the exact rotating-frame ``M, C, K`` of the rotor-body system at azimuth ``psi``.
+
+    Parameters
+    ----------
+    model
+        The rotor-body model.
+    eq
+        The hover equilibrium of the blades (body at rest).
+    psis
+        Azimuths of blade 1 [rad].
+    body_rows
+        As :func:`rotating_frame_system`.
+
+    Returns
+    -------
+    list of (M, C, K)
+        :func:`rotating_frame_system` at each azimuth, from one batched evaluation of
+        the blade loads per group of identical blades.
+    """
+    dB = _body_rows(model, eq) if body_rows is None else body_rows
     b, nq = model.b, 6
     n_nu = len(model.inflow_dofs)
     n_all = nq * b + 4 + n_nu
-    M = np.zeros((n_all, n_all))
-    C = np.zeros_like(M)
-    K = np.zeros_like(M)
+    out = [tuple(np.zeros((n_all, n_all)) for _ in range(3)) for _ in psis]
     body = slice(nq * b, nq * b + 4)
     nu = slice(nq * b + 4, n_all)
     groups: dict[int, list[int]] = {}
     for k, blade in enumerate(model.blades):
         groups.setdefault(id(blade), []).append(k)
     for blades in groups.values():
-        dLs, dQs, dls, T = _blade_rows(model, blades, eq, psi)
-        for k, dL, dQ, dl in zip(blades, dLs, dQs, dls, strict=True):
+        entries = [(i, k) for i in range(len(psis)) for k in blades]
+        azimuths = np.array([psis[i] + 2.0 * np.pi * k / b for i, k in entries])
+        dLs, dQs, dls, T = _blade_rows(model, model.blades[blades[0]], azimuths, eq)
+        for (i, k), dL, dQ, dl in zip(entries, dLs, dQs, dls, strict=True):
+            M, C, K = out[i]
             rows = slice(nq * k, nq * (k + 1))
             K[rows, rows] = T.T @ (eq.tip_stiffness @ T - dL[:, 0:6])
             C[rows, rows] = -T.T @ dL[:, 6:12]
@@ -488,17 +527,19 @@ def rotating_frame_system(
                 K[nu, body] -= dl[:, 18:22]
                 C[nu, body] -= dl[:, 22:26]
                 K[nu, nu] -= dl[:, 30:33]
-    dB = _body_derivative(model) + _anti_torque_derivative(model, eq)
-    K[body, body] -= dB[:, 0:4]
-    C[body, body] -= dB[:, 4:8]
-    M[body, body] -= dB[:, 8:12]
-    if n_nu:
-        inflow = model.inflow
-        K[nu, nu] += np.diag(inflow.load_scale * inflow.gain(eq.inflow_ratio))
-        C[nu, nu] += np.diag(inflow.load_scale * inflow.apparent_mass / inflow.rotor_speed)
     keep = np.r_[np.arange(nq * b), nq * b + model.body.active, nq * b + 4 + np.arange(n_nu)]
     ix = np.ix_(keep, keep)
-    return M[ix], C[ix], K[ix]
+    result = []
+    for M, C, K in out:
+        K[body, body] -= dB[:, 0:4]
+        C[body, body] -= dB[:, 4:8]
+        M[body, body] -= dB[:, 8:12]
+        if n_nu:
+            inflow = model.inflow
+            K[nu, nu] += np.diag(inflow.load_scale * inflow.gain(eq.inflow_ratio))
+            C[nu, nu] += np.diag(inflow.load_scale * inflow.apparent_mass / inflow.rotor_speed)
+        result.append((M[ix], C[ix], K[ix]))
+    return result
 
 
 def _rotating_fourier(
@@ -506,7 +547,7 @@ def _rotating_fourier(
 ) -> Callable[[float], tuple[Array, Array, Array]]:
     """Return ``psi -> (M, C, K)`` rebuilt from ``_N_AZIMUTH`` samples (harmonics <= 2)."""
     psis = 2.0 * np.pi * np.arange(_N_AZIMUTH) / _N_AZIMUTH
-    samples = np.array([np.stack(rotating_frame_system(model, eq, p)) for p in psis])
+    samples = np.array([np.stack(x) for x in rotating_frame_systems(model, eq, list(psis))])
     coef = np.fft.rfft(samples, axis=0) / _N_AZIMUTH
     harmonics = np.arange(coef.shape[0])
 
@@ -540,9 +581,12 @@ def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSy
     Omega = model.rotor.blade.rotor_speed
     nb = model.n_fixed
 
-    @functools.lru_cache(maxsize=4)
+    cache = dict(
+        zip(_CHECK_AZIMUTHS, rotating_frame_systems(model, eq, _CHECK_AZIMUTHS), strict=True)
+    )
+
     def rotating(psi: float) -> tuple[Array, Array, Array]:
-        return rotating_frame_system(model, eq, psi)
+        return cache[psi]
 
     # Two azimuths, one of them irrational in the blade spacing, reveal any azimuth
     # dependence of trigonometric polynomials of degree <= 2 (tests check seven).

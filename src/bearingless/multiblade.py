@@ -170,7 +170,11 @@ def _harmonic_rows(psi: float, b: int) -> tuple[FloatArray, FloatArray, FloatArr
 
 def _kron(h: FloatArray, n_blade_dof: int) -> FloatArray:
     """Return ``h kron I_n``: each blade or harmonic entry becomes an ``n x n`` block."""
-    return np.asarray(np.kron(h, np.eye(n_blade_dof)), dtype=np.float64)
+    b, n = h.shape[0], n_blade_dof
+    out = np.zeros((b, n, h.shape[1], n))
+    diag = np.arange(n)
+    out[:, diag, :, diag] = h  # np.kron, without its generality (10x faster here)
+    return out.reshape(b * n, h.shape[1] * n)
 
 
 def multiblade_matrix(psi: float, b: int, n_blade_dof: int = 1) -> FloatArray:
@@ -274,17 +278,26 @@ def _split(n_total: int, n_blade_dof: int, n_body: int, what: str) -> int:
     return b
 
 
+def _bordered(X: FloatArray, n_body: int, corner: float) -> FloatArray:
+    """Return ``blockdiag(X, corner * I_n_body)``."""
+    n = X.shape[0]
+    out = np.zeros((n + n_body, n + n_body))
+    out[:n, :n] = X
+    if corner:
+        out[range(n, n + n_body), range(n, n + n_body)] = corner
+    return out
+
+
 def _full_transform(
     psi: float, b: int, n_blade_dof: int, n_body: int
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     T, dT, ddT = multiblade_derivatives(psi, b, n_blade_dof)
     Ti = inverse_multiblade_matrix(psi, b, n_blade_dof)
-    eye, zero = np.eye(n_body), np.zeros((n_body, n_body))
     return (
-        scipy.linalg.block_diag(T, eye),
-        scipy.linalg.block_diag(dT, zero),
-        scipy.linalg.block_diag(ddT, zero),
-        scipy.linalg.block_diag(Ti, eye),
+        _bordered(T, n_body, 1.0),
+        _bordered(dT, n_body, 0.0),
+        _bordered(ddT, n_body, 0.0),
+        _bordered(Ti, n_body, 1.0),
     )
 
 
