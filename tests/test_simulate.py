@@ -9,7 +9,11 @@ Oracles and checks:
   for the hub-fixed lag mode of every control case, the regressing lag mode in air and
   ground resonance, and the unstable Floquet mode with a lag damper inoperative;
 * in vacuum without dampers the hub-fixed blade keeps its Jacobi integral to the
-  integrator tolerance over 20 revolutions.
+  integrator tolerance over 20 revolutions;
+* issue 8, dynamic (Pitt-Peters) inflow: at the equilibrium the inflow states are at
+  rest and the Jacobian is the coupled analysis' linearization with inflow states; the
+  identified damping of the regressing lag mode in air and ground resonance agrees with
+  the dynamic-inflow eigenvalue to the bounds of issue 7.
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ from bearingless.analysis import analyze
 from bearingless.cli import main
 from bearingless.config import load_config
 from bearingless.coupled import RotorBodyModel, equations_of_motion, rotating_frame_system
-from bearingless.errors import BearinglessError
+from bearingless.errors import BearinglessError, NotImplementedAnalysisError
 from bearingless.multiblade import inverse_multiblade_matrix, multiblade_derivatives
 from bearingless.simulate import (
     _Integrand,
@@ -45,6 +49,7 @@ from bearingless.sysid import identify, matrix_pencil
 # that name and frequency whatever the presets are tuned to later.
 LAG = "flexbeam.lag_stiffness=8.1e4"
 GROUND_III_T = ['analysis.case="ground_resonance"', "analysis.thrust=0.0"]
+DYNAMIC = 'aero.inflow="dynamic"'
 # 150 N m s/rad: with all four dampers the regressing lag mode is stable, with blade 1's
 # inoperative unstable (checked in the test below).
 FAILED_DAMPER = ["lag_damper.damping=150.0", "lag_damper.inoperative=[1]"]
@@ -169,19 +174,27 @@ def test_equilibrium_is_at_rest(failed_damper) -> None:
     assert np.max(np.abs(acc)) < 1e-5
 
 
-def test_jacobian_against_central_difference() -> None:
+@pytest.mark.parametrize("inflow", ["momentum", "dynamic"])
+def test_jacobian_against_central_difference(inflow: str) -> None:
     # hub-fixed case III (pitch link: every kind of load) at a disturbed state; the
-    # central difference has an O(h^2) truncation and an O(eps/h) round-off error
-    cfg = load_config("case-III-T", [LAG])
+    # central difference has an O(h^2) truncation and an O(eps/h) round-off error;
+    # dynamic inflow adds the state nu_0 (a 1e-3 disturbance, step 1e-6)
+    cfg = load_config("case-III-T", [LAG, f"aero.inflow={inflow!r}".replace("'", '"')])
     model = simulation_model(cfg)
     f = _Integrand(model, 0.0)
     rng = np.random.default_rng(11)
     scale = np.array([1e-5, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3])
-    y = np.r_[scale * rng.standard_normal(6), 30 * scale * rng.standard_normal(6)]
+    n_nu = len(model.inflow_dofs)
+    assert n_nu == (1 if inflow == "dynamic" else 0)
+    y = np.r_[
+        scale * rng.standard_normal(6),
+        30 * scale * rng.standard_normal(6),
+        1e-3 * rng.standard_normal(n_nu),
+    ]
     J = f.jac(0.3, y)
     J_fd = np.empty_like(J)
     for i in range(y.size):
-        h = 1e-3 * (scale[i % 6] * (1.0 if i < 6 else 30.0))
+        h = 1e-3 * (scale[i % 6] * (1.0 if i < 6 else 30.0)) if i < 12 else 1e-6
         e = np.zeros_like(y)
         e[i] = h
         J_fd[:, i] = (f.fun(0.3, y + e) - f.fun(0.3, y - e)) / (2 * h)
@@ -198,6 +211,71 @@ def test_periodic_system_is_reconstructed_exactly_from_eight_azimuths(failed_dam
     t = 0.0123  # an azimuth between the samples
     direct = f.jac(t, np.zeros(2 * model.size))
     assert_allclose(J(t), direct, rtol=0, atol=1e-9 * np.abs(direct).max())
+
+
+def test_dynamic_inflow_linearization_is_the_coupled_analysis() -> None:
+    # issue 8: about the equilibrium the nonlinear Pitt-Peters rows must reduce to the
+    # linear analysis' (G = diag(4|lambda|, |lambda|, |lambda|), the loading
+    # derivatives of coupled.rotating_frame_system): both are complex-step derivatives
+    # of the same loads, so round-off only. Air resonance IIA: thrust = weight, so that
+    # lambda-bar (0.045) and with it G is not zero.
+    cfg = load_config("air-resonance-IIA", [LAG, DYNAMIC])
+    model = simulation_model(cfg)
+    assert model.inflow_dofs == ("nu_0", "nu_c", "nu_s")
+    assert model.equilibrium.inflow_ratio > 0.04
+    f = _Integrand(model, 0.0)
+    N = model.size
+    n = 2 * N + 3
+    # at rest: the equilibrium's momentum relation C_T = 2 lambda^2 and the symmetric
+    # rotor's zero first moments (solver tolerance 1e-10 of the loads, over S R M)
+    rates = f.fun(0.0, np.zeros(n))
+    assert np.abs(rates[2 * N :]).max() < 1e-12
+    psi = 0.37
+    M, C, K = rotating_frame_system(RotorBodyModel.from_config(cfg), model.equilibrium, psi)
+    x, nu = slice(0, N), slice(N, N + 3)
+    expected = np.zeros((n, n))
+    expected[:N, N : 2 * N] = np.eye(N)
+    expected[N : 2 * N, :N] = -np.linalg.solve(M[x, x], K[x, x])
+    expected[N : 2 * N, N : 2 * N] = -np.linalg.solve(M[x, x], C[x, x])
+    expected[N : 2 * N, 2 * N :] = -np.linalg.solve(M[x, x], K[x, nu])
+    C_nu = np.diag(C[nu, nu])
+    expected[2 * N :, :N] = -K[nu, x] / C_nu[:, None]
+    expected[2 * N :, N : 2 * N] = -C[nu, x] / C_nu[:, None]
+    expected[2 * N :, 2 * N :] = -K[nu, nu] / C_nu[:, None]
+    J = f.jac(psi / model.rotor_speed, np.zeros(n))
+    assert_allclose(J, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    assert_allclose(J[2 * N :, 2 * N :], expected[2 * N :, 2 * N :], rtol=1e-9)
+
+
+def test_dynamic_inflow_residual_vanishes_on_the_rates() -> None:
+    # the public residual's inflow rows at the integrand's rates: zero to round-off
+    cfg = load_config("air-resonance-IIA", [LAG, DYNAMIC])
+    model = simulation_model(cfg)
+    f = _Integrand(model, 0.0)
+    N = model.size
+    rng = np.random.default_rng(2)
+    y = np.r_[1e-5 * rng.standard_normal(2 * N), 1e-3 * rng.standard_normal(3)]
+    rates = f.fun(0.2, y)
+    q, qd, z, zd, nu = f.unpack(y)
+    zdd = np.zeros(4)
+    zdd[model.body.active] = rates[N + 24 : 2 * N]
+    r = residual(
+        model, model.rotor_speed * 0.2, q, qd, rates[N : N + 24].reshape(4, 6), z, zd, zdd,
+        nu=nu, nud=rates[2 * N :],
+    )  # fmt: skip
+    assert r.shape == (N + 3,)
+    assert np.abs(r[N:]).max() < 1e-9 * model.inflow.load_scale * 1e-3
+
+
+@pytest.mark.parametrize(
+    "settings",
+    [['aero.inflow="quasi_static"'], [DYNAMIC, "aero.apparent_mass=0.0"]],
+    ids=["quasi_static", "no-apparent-mass"],
+)
+def test_algebraic_inflow_is_refused_naming_dynamic(settings: list[str]) -> None:
+    cfg = load_config("air-resonance-IIA", [LAG, *settings])
+    with pytest.raises(NotImplementedAnalysisError, match=r'"dynamic"'):
+        simulation_model(cfg)
 
 
 # --------------------------------------------------------------------------- disturbances
@@ -292,6 +370,32 @@ def test_regressing_lag_mode_damping_matches_the_eigenvalue(
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize(
+    ("config", "frozen_sigma"),
+    [("air-resonance-IIA", 0.30677), ("ground-resonance-IIB", -0.19354)],
+    ids=["air-resonance-IIA", "ground-resonance-IIB"],
+)
+def test_dynamic_inflow_regressing_lag_mode_matches_the_eigenvalue(
+    config: str, frozen_sigma: float
+) -> None:
+    """Issue 8: the regressing lag mode with Pitt-Peters inflow, simulated and analysed.
+
+    The bounds of issue 7 (2 % or 0.005 1/s on sigma, 0.5 % on omega), and the same
+    amplitude, tolerance and record: the simulation integrates the same equations as
+    the eigen-analysis linearizes (checked above), so the bound is again on the
+    nonlinear, integrator and identification errors, which the inflow states (slow,
+    heavily damped, first order) do not enlarge: measured 3e-6 1/s and 2e-5 rad/s for
+    both cases, as without inflow. The check discriminates: the dynamic inflow moves
+    sigma from the frozen-inflow value (``frozen_sigma``, ``analyze`` of the preset
+    with momentum inflow) by 0.04 to 0.08 1/s, ten times the bound.
+    """
+    result = analyze(load_config(config, [LAG, DYNAMIC]))
+    sigma = result.modes[result.modes.labels.index("regressing lag")].sigma
+    assert abs(sigma - frozen_sigma) > 5 * _issue7_bounds(sigma, 13.0)[0]
+    _check_mode(config, [DYNAMIC], "regressing lag")
+
+
+@pytest.mark.slow
 def test_failed_lag_damper_floquet_mode_matches_the_simulation() -> None:
     nominal = analyze(load_config("ground-resonance-IIB", [LAG, FAILED_DAMPER[0]]))
     stable = nominal.modes[nominal.modes.labels.index("regressing lag")].sigma
@@ -370,6 +474,28 @@ def test_simulation_table_and_responses() -> None:
     _, Yr = sim.rotating_response()
     Ti = inverse_multiblade_matrix(float(sim.psi[5]), 4, 6)
     assert_allclose(Ti @ Yr[:24, 5], Y[:24, 5], atol=1e-15)
+    assert sim.to_dict()["inflow"] == {"kind": "frozen", "states": []}
+
+
+def test_simulation_results_carry_the_inflow_states() -> None:
+    cfg = load_config("air-resonance-IIA", [LAG, DYNAMIC])
+    model = simulation_model(cfg)
+    sim = simulate(model, rate_disturbance(model, {"beta_1c": 0.5}), 0.25, rtol=1e-4)
+    header, rows = sim.table()
+    assert header[-5:] == ("roll", "pitch", "nu_0", "nu_c", "nu_s")
+    assert len(rows[0]) == len(header)
+    # the inflow starts at the equilibrium, moved only by the start on the slow manifold:
+    # the flexbeam translation modes hold a trace of inflow, and a rate given to one
+    # coordinate moves them by first-order amounts (measured 2.4e-5 of the disturbance)
+    assert np.abs(rows[0][-3:]).max() < 1e-4 * 0.5 / model.rotor_speed
+    names, Y = sim.fixed_frame_response()
+    assert names[-3:] == ("nu_0", "nu_c", "nu_s")
+    assert_allclose(Y[-3:], sim.nu.T, rtol=0, atol=0)
+    # a cyclic flap rate tilts the disk: the cyclic inflow responds
+    assert np.abs(sim.nu[-1, 1:]).max() > 1e-4
+    rnames, _ = sim.rotating_response()
+    assert rnames[-3:] == ("nu_0", "nu_c", "nu_s")
+    assert sim.to_dict()["inflow"] == {"kind": "dynamic", "states": ["nu_0", "nu_c", "nu_s"]}
 
 
 def test_cli_simulate_writes_histories_and_plot(tmp_path: Path, capsys) -> None:
