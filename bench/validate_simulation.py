@@ -2,12 +2,14 @@
 
 For each case, the mode's eigenvalue from ``analyze`` next to the damping and frequency
 identified (matrix pencil) from a nonlinear simulation started in that mode at 1e-3
-rad; the transients are plotted to docs/figures/simulation-*.png. Then the disturbance
-amplitude at which the identified damping of the nominal ground-resonance point departs
-by 10 % from the linear value, the Jacobi-integral drift in vacuum, and the effect of
-the integrator tolerance.
+rad (issue 8: also with the Pitt-Peters dynamic inflow states, ``aero.inflow =
+"dynamic"``, in both; ``inflow`` runs these rows alone); the transients are plotted
+to docs/figures/simulation-*.png. Then the disturbance amplitude at which the
+identified damping of the nominal ground-resonance point departs by 10 % from the
+linear value, the Jacobi-integral drift in vacuum, and the effect of the integrator
+tolerance.
 
-    python bench/validate_simulation.py [table] [amplitude] [energy] [tolerance]
+    python bench/validate_simulation.py [table] [inflow] [amplitude] [energy] [tolerance]
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from bearingless.sysid import identify
 LAG = "flexbeam.lag_stiffness=8.1e4"
 GROUND_III_T = ['analysis.case="ground_resonance"', "analysis.thrust=0.0"]
 FAILED = ["lag_damper.damping=150.0", "lag_damper.inoperative=[1]"]
+DYNAMIC = 'aero.inflow="dynamic"'
 CASES = {
     "hub fixed, I": ("case-I", [], "lag"),
     "hub fixed, II": ("case-II", [], "lag"),
@@ -42,6 +45,10 @@ CASES = {
     "air resonance, IIA": ("air-resonance-IIA", [], "regressing lag"),
     "ground resonance, IIIB (T)": ("case-III-T", GROUND_III_T, "regressing lag"),
     "ground resonance, IIB, damper 1 failed": ("ground-resonance-IIB", FAILED, "regressing lag"),
+    # issue 8: Pitt-Peters dynamic inflow states in the analysis and the simulation
+    "hub fixed, II, dynamic inflow": ("case-II", [DYNAMIC], "lag"),
+    "air resonance, IIA, dynamic inflow": ("air-resonance-IIA", [DYNAMIC], "regressing lag"),
+    "ground resonance, IIB, dynamic inflow": ("ground-resonance-IIB", [DYNAMIC], "regressing lag"),
 }
 FIGURES = Path(__file__).resolve().parent.parent / "docs" / "figures"
 AMPLITUDE = 1e-3
@@ -86,7 +93,7 @@ def _hub_fixed_figure(runs: list) -> None:
     fig.savefig(FIGURES / "simulation-hub-fixed.png", dpi=70)
 
 
-def table() -> None:
+def table(names: tuple[str, ...] | None = None) -> None:
     FIGURES.mkdir(parents=True, exist_ok=True)
     print(
         "| case | mode (analysis) | sigma eigen [1/s] | sigma simulated [1/s] | "
@@ -95,18 +102,26 @@ def table() -> None:
     print("|---|---|---|---|---|---|---|")
     hub_fixed = []
     for name, (preset, extra, label) in CASES.items():
+        if names is not None and name not in names:
+            continue
         result, mode, sim, ident = run(preset, extra, label, AMPLITUDE, REVOLUTIONS)
         print(
             f"| {name} | {label} ({result.method}) | {mode.sigma:.5f} | {ident.sigma:.5f} | "
             f"{mode.omega:.4f} | {ident.omega:.4f} | {sim.seconds:.1f} |",
             flush=True,
         )
-        if name.startswith("hub fixed"):
+        if name.startswith("hub fixed") and "inflow" not in name:
             hub_fixed.append((name.removeprefix("hub fixed, "), mode, sim, ident))
             continue
         slug = name.replace(",", "").replace("(", "").replace(")", "").replace(" ", "-").lower()
         sim.plot(ident).savefig(FIGURES / f"simulation-{slug}.png", dpi=70)
-    _hub_fixed_figure(hub_fixed)
+    if len(hub_fixed) == 6:
+        _hub_fixed_figure(hub_fixed)
+
+
+def inflow() -> None:
+    """Print the rows of issue 8 alone (dynamic inflow)."""
+    table(tuple(name for name in CASES if name.endswith("dynamic inflow")))
 
 
 def amplitude() -> None:
@@ -163,5 +178,6 @@ if __name__ == "__main__":
     parts = sys.argv[1:] or ["table", "amplitude", "energy", "tolerance"]
     for part in parts:
         start = time.perf_counter()
-        {"table": table, "amplitude": amplitude, "energy": energy, "tolerance": tolerance}[part]()
+        {"table": table, "inflow": inflow, "amplitude": amplitude, "energy": energy,
+         "tolerance": tolerance}[part]()  # fmt: skip
         print(f"\n({part}: {time.perf_counter() - start:.0f} s)\n", flush=True)
