@@ -6,10 +6,11 @@ relative to the section is taken at the three-quarter-chord point,
 
 .. math:: V = -\lambda\,\Omega R\, n_3 - \bigl(v_P + \omega_B\times(C_{hub,sec}\, s_{3/4})\bigr),
 
-with the section frame :math:`C_{hub,sec} = C_{hub,blade} R_1(\theta_{tw}(x))`. In the
-section frame, :math:`U_T = -V\cdot e_2` (oncoming, positive from the leading edge) and
-:math:`U_P = -V\cdot e_3` (positive down through the disk); the angle of attack between
-the chord and the relative wind is :math:`\alpha = -\arctan(U_P/U_T)`. Lift ``a alpha`` and
+with :math:`\lambda` the induced inflow ratio there (below) and the section frame
+:math:`C_{hub,sec} = C_{hub,blade} R_1(\theta_{tw}(x))`. In the section frame,
+:math:`U_T = -V\cdot e_2` (oncoming, positive from the leading edge) and
+:math:`U_P = -V\cdot e_3` (positive down through the disk); the angle of attack between the
+chord and the relative wind is :math:`\alpha = -\arctan(U_P/U_T)`. Lift ``a alpha`` and
 profile drag ``c_d0`` per unit span, normal and parallel to the in-section relative wind,
 
 .. math:: f = \tfrac12\rho c\, W \bigl[a\alpha\,(-U_P e_2 + U_T e_3)
@@ -20,6 +21,15 @@ three-quarter-chord point brings in the pitch-rate term; the radial component of
 wind is not a lifting velocity (strip theory). Reverse flow does not occur in hover
 outside a negligible root region and is not modelled; the optional tip loss ends the
 lift at ``r = B R``. See ``docs/theory.md``, "Aerodynamics".
+
+The induced inflow is uniform, or linear over the disk: at a point ``r`` (hub
+components of the blade's rotating frame, measured from the hub center on the shaft
+axis, the origin of the blade tip position ``r_P``)
+
+.. math:: \lambda(r) = \lambda_0 + \frac{g_1 r_1 + g_2 r_2}{R},
+
+taken at each station's three-quarter-chord point, :math:`r = r_P + r_{3/4}`, with the
+inflow gradient ``(g1, g2)`` [-] (zero: uniform inflow ``lambda_0``).
 """
 
 from __future__ import annotations
@@ -38,7 +48,11 @@ Array = NDArray[Any]
 
 
 def aerodynamic_loads(
-    model: BladeModel, pose: BladePose, hub: HubMotion, inflow_ratio: Array | float
+    model: BladeModel,
+    pose: BladePose,
+    hub: HubMotion,
+    inflow_ratio: Array | float,
+    inflow_gradient: Array | None = None,
 ) -> tuple[Array, Array]:
     """Return the quasi-steady aerodynamic force and moment about ``P`` on the blades.
 
@@ -51,8 +65,11 @@ def aerodynamic_loads(
     hub
         Motion of the hub frame.
     inflow_ratio
-        Uniform induced inflow ratio ``lambda = v_i/(Omega R)`` [-], down through the disk;
-        shape ``()`` or ``(n,)``.
+        Induced inflow ratio ``lambda_0 = v_i/(Omega R)`` at the shaft axis [-], down
+        through the disk; shape ``()`` or ``(n,)``.
+    inflow_gradient
+        Inflow gradient ``(g1, g2)`` over the disk [-] (module docstring), shape (2,) or
+        (n, 2); ``None`` for uniform inflow.
 
     Returns
     -------
@@ -62,6 +79,8 @@ def aerodynamic_loads(
     n = pose.tip.shape[0]
     if model.air_density == 0.0:
         zero = np.zeros((n, 3), dtype=np.result_type(pose.tip, inflow_ratio))
+        if inflow_gradient is not None:
+            zero = zero.astype(np.result_type(zero, inflow_gradient))
         return zero, zero.copy()
     v_P, _, omega_B, _ = inertial_kinematics(pose, hub)
     x = model.stations
@@ -74,9 +93,14 @@ def aerodynamic_loads(
     # Aerodynamic center (quarter chord) and three-quarter-chord point relative to P.
     r_ac = x[None, :, None] * e1 + model.aerodynamic_offset * e2
     r_34 = r_ac - 0.5 * model.chord * e2
-    lam = np.reshape(inflow_ratio, (-1, 1, 1))
+    lam = np.reshape(inflow_ratio, (-1, 1))
+    if inflow_gradient is not None:
+        # linear inflow at the three-quarter-chord point, measured from the shaft axis
+        r = pose.tip[:, None, :] + r_34
+        g = np.reshape(inflow_gradient, (-1, 1, 2))
+        lam = lam + (g[..., 0] * r[..., 0] + g[..., 1] * r[..., 1]) / R
     V = -(v_P[:, None, :] + cross(omega_B[:, None, :], r_34))
-    V = V - (lam * model.rotor_speed * R) * np.array([0.0, 0.0, 1.0])
+    V = V - (lam[..., None] * model.rotor_speed * R) * np.array([0.0, 0.0, 1.0])
     V_sec2 = (V * e2).sum(axis=-1)
     V_sec3 = (V * e3).sum(axis=-1)
     UT, UP = -V_sec2, -V_sec3

@@ -25,6 +25,7 @@ properties"): about ``P`` in blade axes its inertia tensor is
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -60,6 +61,15 @@ BLADE_MODE_LABELS: dict[str, str] = {
 #: Slices of the translations and the rotation angles in a blade coordinate vector.
 TRANSLATION = slice(0, 3)
 ROTATION = slice(3, 6)
+
+
+@functools.lru_cache(maxsize=16)
+def _gauss_legendre(n: int) -> tuple[Array, Array]:
+    """Return the ``n``-point Gauss-Legendre nodes and weights on [-1, 1] (read-only)."""
+    nodes, weights = np.polynomial.legendre.leggauss(n)
+    nodes.setflags(write=False)
+    weights.setflags(write=False)
+    return nodes, weights
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -124,7 +134,7 @@ class BladeModel:
         # [H79] neglects tip loss; with B < 1 the lift stops at r = B R (Prandtl's
         # approximation), the profile drag does not.
         x_lift = min(bl.length, ae.tip_loss * radius - (radius - bl.length))
-        nodes, weights = np.polynomial.legendre.leggauss(cfg.solver.gauss_points)
+        nodes, weights = _gauss_legendre(cfg.solver.gauss_points)
         lift_x = x0 + 0.5 * (x_lift - x0) * (nodes + 1.0)
         drag_x = x0 + 0.5 * (bl.length - x0) * (nodes + 1.0)
         zeros = np.zeros_like(weights)

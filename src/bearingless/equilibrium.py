@@ -30,6 +30,7 @@ The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) an
 
 from __future__ import annotations
 
+import hashlib
 import logging
 from dataclasses import dataclass, field
 from typing import Any
@@ -37,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._blade_kernel import KernelConstants, evaluate, pack
 from .aero import aerodynamic_loads, momentum_inflow_residual, rotor_thrust
 from .blade import (
     BLADE_DOFS,
@@ -54,22 +56,49 @@ from .errors import ConvergenceError
 from .flexbeam import FlexbeamProperties, FlexbeamSolution, solve_tip_pose, tip_stiffness
 from .frames import rotation_from_angles
 
-__all__ = ["BladeLoads", "Equilibrium", "RotorModel", "blade_loads", "solve_equilibrium"]
+__all__ = [
+    "BladeLoads",
+    "Equilibrium",
+    "RotorModel",
+    "blade_loads",
+    "blade_loads_reference",
+    "solve_equilibrium",
+]
 
 Array = NDArray[Any]
 logger = logging.getLogger(__name__)
 
 _COMPLEX_STEP = 1e-30
+#: Complex-step perturbations of the unknowns x = (q, c, lambda), one batch row each.
+_STEPS = 1j * _COMPLEX_STEP * np.eye(8)
+_ZERO_RATES = np.zeros((8, 6))
 
 
 @dataclass(frozen=True, slots=True)
 class RotorModel:
-    """Everything the stage functions need of one configuration, built once."""
+    """Everything the stage functions need of one configuration, built once.
+
+    ``kernel`` and ``key`` are derived from the other fields on construction (also by
+    :func:`dataclasses.replace`), never passed.
+    """
 
     cfg: Any  #: the validated configuration it was built from
     blade: BladeModel  #: geometry, mass properties and airloads quadrature
     control: ControlModel  #: pitch-control system and lag damper
     flexbeam: FlexbeamProperties  #: the flexbeam
+    #: blade and control constants packed for the compiled blade loads
+    kernel: KernelConstants = field(init=False, repr=False, compare=False)
+    #: fingerprint of everything but the trim target that the equilibrium depends on
+    key: bytes = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kernel", pack(self.blade, self.control))
+        # The loads depend on the model through the packed constants only; the
+        # equilibrium also on the flexbeam, b (thrust), the inflow model and the solver.
+        cfg = self.cfg
+        settings = (cfg.aero.inflow, cfg.solver, cfg.rotor.nominal_speed)
+        key = _fingerprint(self.kernel, self.blade.blades, self.flexbeam, settings)
+        object.__setattr__(self, "key", key)
 
     @classmethod
     def from_config(cls, cfg: Any) -> RotorModel:
@@ -115,6 +144,15 @@ class RotorModel:
         return float(inflow)
 
 
+def _fingerprint(kernel: KernelConstants, *others: Any) -> bytes:
+    """Return a digest of the packed blade and control constants and the ``repr`` of others."""
+    h = hashlib.blake2b(digest_size=16)
+    for array in (kernel.blade, kernel.control, kernel.stations, kernel.hover):
+        h.update(array.tobytes())
+    h.update(repr((kernel.system, *others)).encode())
+    return h.digest()
+
+
 @dataclass(frozen=True, slots=True)
 class BladeLoads:
     """Blade-side loads on a batch of blade states (hub components, about ``P``)."""
@@ -122,6 +160,7 @@ class BladeLoads:
     force: Array  #: (n, 3) [N]
     moment: Array  #: (n, 3) [N m]
     aero_force: Array  #: (n, 3) [N], the aerodynamic part of ``force``
+    aero_moment: Array  #: (n, 3) [N m], the aerodynamic part of ``moment`` (about ``P``)
     external_force: Array  #: (n, 3) [N], inertia + gravity + aerodynamics (no hub attachment)
     external_moment: Array  #: (n, 3) [N m], the same, about ``P``
     pose: BladePose  #: the blade poses the loads were evaluated at
@@ -135,8 +174,71 @@ def blade_loads(
     control_input: Array | float,
     inflow_ratio: Array | float,
     hub: HubMotion | None = None,
+    inflow_gradient: Array | None = None,
 ) -> BladeLoads:
     """Return all loads on the blades except the flexbeam's, for a batch of states.
+
+    The compiled evaluation (:mod:`bearingless._blade_kernel`) of
+    :func:`blade_loads_reference`, equal to it to round-off.
+
+    Parameters
+    ----------
+    rotor
+        The rotor model.
+    q, qd, qdd
+        Blade coordinates, rates and accelerations, shape (n, 6) [m, rad, /s, /s^2];
+        real or complex.
+    control_input
+        Control input ``c`` (see :mod:`bearingless.control`; in case I the blade
+        built-in pitch ``theta_b`` [rad]), shape ``()`` or ``(n,)``.
+    inflow_ratio
+        Induced inflow ratio at the shaft axis [-], shape ``()`` or ``(n,)``.
+    hub
+        Hub-frame motion; ``None`` for a hub fixed in space.
+    inflow_gradient
+        Linear inflow gradient ``(g1, g2)`` [-] (:mod:`bearingless.aero`), shape (2,) or
+        (n, 2); ``None`` for uniform inflow.
+
+    Returns
+    -------
+    BladeLoads
+        Inertia + gravity + aerodynamic + control + lag-damper force and moment; float64
+        or complex128 arrays (complex when any input is).
+    """
+    v, m = evaluate(rotor.kernel, q, qd, qdd, control_input, inflow_ratio, hub, inflow_gradient)
+    pose = BladePose(
+        tip=v[6],
+        tip_velocity=v[7],
+        tip_acceleration=v[8],
+        C_el=m[0],
+        C_hub_tip=m[1],
+        C_hub_blade=m[2],
+        omega_rel=v[9],
+        alpha_rel=v[10],
+        H=m[3],
+    )
+    return BladeLoads(
+        force=v[0],
+        moment=v[1],
+        aero_force=v[2],
+        aero_moment=v[3],
+        external_force=v[4],
+        external_moment=v[5],
+        pose=pose,
+    )
+
+
+def blade_loads_reference(
+    rotor: RotorModel,
+    q: Array,
+    qd: Array,
+    qdd: Array,
+    control_input: Array | float,
+    inflow_ratio: Array | float,
+    hub: HubMotion | None = None,
+    inflow_gradient: Array | None = None,
+) -> BladeLoads:
+    """Return :func:`blade_loads` by whole-batch numpy operations: the readable reference.
 
     Parameters
     ----------
@@ -145,24 +247,32 @@ def blade_loads(
     q, qd, qdd
         Blade coordinates, rates and accelerations, shape (n, 6) [m, rad, /s, /s^2].
     control_input
-        Control input ``c`` (see :mod:`bearingless.control`; in case I the blade
-        built-in pitch ``theta_b`` [rad]), shape ``()`` or ``(n,)``.
+        Control input ``c``, shape ``()`` or ``(n,)``.
     inflow_ratio
-        Induced inflow ratio [-], shape ``()`` or ``(n,)``.
+        Induced inflow ratio at the shaft axis [-], shape ``()`` or ``(n,)``.
     hub
         Hub-frame motion; ``None`` for a hub fixed in space.
+    inflow_gradient
+        Linear inflow gradient ``(g1, g2)`` [-], shape (2,) or (n, 2); ``None`` for zero.
 
     Returns
     -------
     BladeLoads
         Inertia + gravity + aerodynamic + control + lag-damper force and moment.
+
+    Notes
+    -----
+    The sum of :func:`bearingless.blade.inertia_gravity_loads`,
+    :func:`bearingless.aero.aerodynamic_loads`, :func:`bearingless.control.control_loads`
+    and :func:`bearingless.control.lag_damper_loads` at the pose of
+    :func:`bearingless.blade.blade_pose`.
     """
     model = rotor.blade
     hub = hover_hub(model) if hub is None else hub
     blade_pitch = control_input if rotor.control.system == "none" else None
     pose = blade_pose(model, q, qd, qdd, blade_pitch)
     F, M = inertia_gravity_loads(model, pose, hub)
-    Fa, Ma = aerodynamic_loads(model, pose, hub, inflow_ratio)
+    Fa, Ma = aerodynamic_loads(model, pose, hub, inflow_ratio, inflow_gradient)
     Fc, Mc = control_loads(model, rotor.control, pose, control_input)
     M_ld = lag_damper_loads(rotor.control, pose, q, qd)
     F_ext, M_ext = F + Fa, M + Ma
@@ -170,6 +280,7 @@ def blade_loads(
         force=F_ext + Fc,
         moment=M_ext + Mc + M_ld,
         aero_force=Fa,
+        aero_moment=Ma,
         external_force=F_ext,
         external_moment=M_ext,
         pose=pose,
@@ -195,6 +306,14 @@ class Equilibrium:
     tip_stiffness: Array  #: exact 6x6 flexbeam tip stiffness d(F, M)/d(u, phi)
     iterations: int  #: Newton iterations [-]
     residual: float  #: final scaled residual [-]
+    target: tuple[str, float]  #: ``("pitch", theta_0.75 [rad])`` or ``("thrust", T [N])``
+    #: d x / d(target value) of ``x = (q, c, lambda)`` at fixed inflow unless it is solved
+    #: for, from the converged Jacobian (the predictor of a continuation)
+    tangent: Array
+    #: d x / d lambda when lambda is set rather than solved for (thrust trim by momentum
+    #: theory), else zero
+    inflow_tangent: Array
+    key: bytes  #: :attr:`RotorModel.key` of the model it was solved for
     dofs: tuple[str, ...] = field(default=BLADE_DOFS)  #: names of the entries of ``q``
 
     @property
@@ -283,15 +402,20 @@ def solve_equilibrium(
         c_t = value / (model.air_density * np.pi * radius**2 * (model.rotor_speed * radius) ** 2)
         lam_fixed = float(np.sign(c_t) * np.sqrt(abs(c_t) / 2.0))
         solve_inflow = False
+    n_unknown = 8 if solve_inflow else 7
     if guess is None:
         x = _initial_guess(rotor, target)
         fb_guess: FlexbeamSolution | None = None
     else:
         x = np.concatenate([guess.q, [guess.control_input, guess.inflow_ratio]])
         fb_guess = guess.flexbeam
+        if guess.key == rotor.key and guess.target[0] == kind:
+            # Same model, another target value: first-order predictor along the branch.
+            predicted = guess.tangent * (value - guess.target[1])
+            predicted += guess.inflow_tangent * (lam_fixed - guess.inflow_ratio)  # 0 if solved
+            x += _limit_rotation(predicted) * predicted
     if not solve_inflow:
         x[7] = lam_fixed
-    n_unknown = 8 if solve_inflow else 7
     Omega = model.rotor_speed
     # Load scale of the residual: centrifugal or weight; at (near) zero speed in vacuum,
     # 1e-6 of the nominal centrifugal force, so round-off is not mistaken for a residual.
@@ -309,16 +433,19 @@ def solve_equilibrium(
         [rotor.flexbeam.axial_stiffness] + [s.axial_stiffness for s in rotor.flexbeam.sections]
     )
     tol_flexbeam = max(0.1 * tol * F0 / EA, 1e-15)
-    zeros = np.zeros((n_unknown, 6))
+    debug = logger.isEnabledFor(logging.DEBUG)
+    R = np.empty(n_unknown)
+    J = np.empty((n_unknown, 8))  # column 7: the inflow, also when it is not an unknown
     res_norm = np.inf
-    fb = None
     for iteration in range(1, max_iter + 1):
-        q = x[:6]
-        C_el = rotation_from_angles(*q[ROTATION])
+        # Complex step: batch row k perturbs unknown k (row 7 the inflow, always).
+        xc = x + _STEPS
+        loads = blade_loads(rotor, xc[:, :6], _ZERO_RATES, _ZERO_RATES, xc[:, 6], xc[:, 7])
+        pose = loads.pose
         fb = solve_tip_pose(
             rotor.flexbeam,
-            q[TRANSLATION],
-            C_el,
+            x[:3].copy(),
+            np.ascontiguousarray(pose.C_el[0].real),
             guess=fb_guess,
             steps=steps,
             tol=tol_flexbeam,
@@ -326,75 +453,98 @@ def solve_equilibrium(
         )
         fb_guess = fb
         K_tip = tip_stiffness(fb)
-        # Complex step: one batch row per unknown.
-        xc = x[None, :] + 1j * _COMPLEX_STEP * np.eye(8)[:n_unknown]
-        loads = blade_loads(rotor, xc[:, :6], zeros, zeros, xc[:, 6], xc[:, 7])
-        L = np.concatenate([loads.force, loads.moment], axis=1)
-        H = loads.pose.H.real[0]
-        L_fb = np.concatenate([fb.tip_force, fb.tip_moment])
-        T_blk = np.eye(6)
-        T_blk[3:, 3:] = H
-        R = np.empty(n_unknown)
-        J = np.empty((n_unknown, n_unknown))
-        R[:6] = T_blk.T @ (L[0].real - L_fb)
-        dL = L.imag.T / _COMPLEX_STEP  # (6, n_unknown)
-        dL[:, :6] -= K_tip @ T_blk
-        J[:6] = T_blk.T @ dL
+        H = pose.H[0].real
+        # Generalized forces T^T (L_b - L_fb), T = diag(I, H), and their derivatives.
+        unbalance_F = loads.force[0].real - fb.tip_force
+        unbalance_M = loads.moment[0].real - fb.tip_moment
+        R[:3] = unbalance_F
+        R[3:6] = H.T @ unbalance_M
+        dF = loads.force.imag.T / _COMPLEX_STEP  # (3, 8)
+        dM = loads.moment.imag.T / _COMPLEX_STEP
+        dF[:, :3] -= K_tip[:3, :3]
+        dF[:, 3:6] -= K_tip[:3, 3:] @ H
+        dM[:, :3] -= K_tip[3:, :3]
+        dM[:, 3:6] -= K_tip[3:, 3:] @ H
+        J[:3] = dF
+        J[3:6] = H.T @ dM
         # and the change of H^T itself (zero at the solution, but it keeps Newton
         # quadratic on the way there): rows 3-5 of the batch perturb the angles.
-        unbalance = L[0].real[3:] - L_fb[3:]
-        dH = loads.pose.H.imag[3:6] / _COMPLEX_STEP  # (3 angles, 3, 3)
-        J[3:6, 3:6] += np.einsum("kji,j->ik", dH, unbalance)
+        dH = pose.H.imag[3:6] / _COMPLEX_STEP  # (3 angles, 3, 3)
+        J[3:6, 3:6] += np.einsum("kji,j->ik", dH, unbalance_M)
+        thrust_c = rotor_thrust(model, loads.aero_force)
         if kind == "pitch":
-            th = pitch_075(loads.pose)
+            th = pitch_075(pose)
             R[6] = th[0].real - value
             J[6] = th.imag / _COMPLEX_STEP
         else:
-            thrust_c = rotor_thrust(model, loads.aero_force)
             R[6] = thrust_c[0].real - value
             J[6] = thrust_c.imag / _COMPLEX_STEP
         if solve_inflow:
-            thrust_c = rotor_thrust(model, loads.aero_force)
             r_in = momentum_inflow_residual(model, xc[:, 7], thrust_c)
             R[7] = r_in[0].real
             J[7] = r_in.imag / _COMPLEX_STEP
-        res_norm = float(np.max(np.abs(R / scale)))
-        logger.debug(
-            "equilibrium iteration %d: scaled residual %.3e (row %d)",
-            iteration,
-            res_norm,
-            int(np.argmax(np.abs(R / scale))),
-        )
+        scaled = np.abs(R / scale)
+        res_norm = float(scaled.max())
+        if debug:
+            logger.debug(
+                "equilibrium iteration %d: scaled residual %.3e (row %d)",
+                iteration,
+                res_norm,
+                int(np.argmax(scaled)),
+            )
         if res_norm < tol:
             break
         try:
-            dx = np.linalg.solve(J, -R)
+            dx = np.linalg.solve(J[:, :n_unknown], -R)
         except np.linalg.LinAlgError as exc:
             raise ConvergenceError(
                 f"blade equilibrium: singular Jacobian at iteration {iteration} "
                 f"({_operating_point(rotor, target)})"
             ) from exc
-        # Limit the rotation step to 0.2 rad so a poor start cannot leave the branch.
-        step = min(1.0, 0.2 / max(float(np.max(np.abs(dx[3:6]))), 1e-300))
-        x[:n_unknown] += step * dx
+        x[:n_unknown] += _limit_rotation(dx) * dx
     else:
         raise ConvergenceError(
             f"blade equilibrium did not converge in {max_iter} iterations at "
             f"{_operating_point(rotor, target)} (residual {res_norm:.2e} > {tol:.0e})"
         )
-    assert fb is not None
-    thrust = float(rotor_thrust(model, loads.aero_force)[0].real)
+    # Tangents from the converged Jacobian: J dx = e_6 d(value) - J_lambda d(lambda).
+    rhs = np.zeros((n_unknown, 2))
+    rhs[6, 0] = 1.0
+    rhs[:, 1] = -J[:, 7]
+    try:
+        sens = np.linalg.solve(J[:, :n_unknown], rhs)
+    except np.linalg.LinAlgError:
+        sens = np.full((n_unknown, 2), np.nan)
+    tangent, inflow_tangent = np.zeros(8), np.zeros(8)
+    tangent[:n_unknown] = sens[:, 0]
+    if not solve_inflow:
+        inflow_tangent[:7] = sens[:, 1]
+        inflow_tangent[7] = 1.0
+    if not (np.all(np.isfinite(tangent)) and np.all(np.isfinite(inflow_tangent))):
+        tangent[:], inflow_tangent[:] = 0.0, 0.0  # no predictor from a singular point
     return Equilibrium(
         q=x[:6].copy(),
         control_input=float(x[6]),
         inflow_ratio=float(x[7]),
-        thrust=thrust,
-        pitch_075=float(pitch_075(loads.pose)[0].real),
+        thrust=float(thrust_c[0].real),
+        pitch_075=float(pitch_075(pose)[0].real),
         flexbeam=fb,
         tip_stiffness=K_tip,
         iterations=iteration,
         residual=res_norm,
+        target=(kind, float(value)),
+        tangent=tangent,
+        inflow_tangent=inflow_tangent,
+        key=rotor.key,
     )
+
+
+def _limit_rotation(dx: Array) -> float:
+    """Return the step factor that limits the rotation part of ``dx`` to 0.2 rad.
+
+    A poor start (or a long predictor step) then cannot leave the branch.
+    """
+    return min(1.0, 0.2 / max(float(np.max(np.abs(dx[3:6]))), 1e-300))
 
 
 def _operating_point(rotor: RotorModel, target: tuple[str, float]) -> str:

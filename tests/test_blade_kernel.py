@@ -1,0 +1,202 @@
+"""Compiled blade loads against the numpy reference (bearingless._blade_kernel).
+
+Oracle: :func:`bearingless.equilibrium.blade_loads_reference`, the whole-batch numpy
+implementation of the same equations (pose, inertia and gravity, strip-theory airloads,
+control systems I-IV, lag damper). The kernel evaluates them row by row in another
+order, so the two agree to round-off: each quantity to 1e-13 of its largest entry, the
+real part (the loads) and the imaginary part of a complex step (their derivatives, the
+step 1e-30 so that the imaginary part is the exact directional derivative times it).
+
+Also here, because the predictor of ``solve_equilibrium`` is built on the same
+complex-step Jacobian: the equilibrium's tangent against a central difference of
+converged solutions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from bearingless.blade import HubMotion
+from bearingless.config import list_presets, load_config, replace_key
+from bearingless.control import CONTROL_SYSTEMS
+from bearingless.equilibrium import (
+    BladeLoads,
+    RotorModel,
+    blade_loads,
+    blade_loads_reference,
+    solve_equilibrium,
+)
+
+PRESETS = [name for name, _ in list_presets()]
+H = 1e-30  # complex step
+N = 7  # batch rows
+# round-off of O(100) operations on numbers of one scale, with margin
+RTOL = 1e-13
+
+# Departures from the presets that exercise every term: lag damper on, twist, mass and
+# aerodynamic-center offsets, built-in angles, tip loss and root cutout.
+VARIANT = {
+    "lag_damper.damping": 2.0e3,
+    "lag_damper.stiffness": 5.0e4,
+    "blade.twist": -0.14,
+    "blade.mass_offset": 0.01,
+    "blade.aerodynamic_offset": 0.02,
+    "blade.precone": 0.03,
+    "blade.prelag": -0.02,
+    "flexbeam.precone": 0.02,
+    "flexbeam.pitch": 0.05,
+    "aero.tip_loss": 0.97,
+    "aero.root_cutout": 0.3,
+}
+
+
+def _rotor(name: str, variant: str) -> RotorModel:
+    cfg = load_config(name)
+    if variant in ("variant", "vacuum"):
+        for key, value in VARIANT.items():
+            cfg = replace_key(cfg, key, value)
+    if variant == "vacuum":
+        cfg = replace_key(cfg, "aero.air_density", 0.0)
+    return RotorModel.from_config(cfg)
+
+
+def _inputs(rng: np.random.Generator, hub_kind: str, derivative: bool) -> dict[str, Any]:
+    """Return random blade states, control, inflow and hub motion (complex steps if asked)."""
+    scale_q = np.array([2e-3, 5e-3, 2e-2, 0.05, 0.08, 0.1])  # [m, rad]
+    args: dict[str, Any] = {
+        "q": rng.normal(size=(N, 6)) * scale_q,
+        "qd": rng.normal(size=(N, 6)) * scale_q * 40.0,
+        "qdd": rng.normal(size=(N, 6)) * scale_q * 2000.0,
+        "control_input": 0.05 + 0.01 * rng.normal(size=N),
+        "inflow_ratio": 0.05 + 0.01 * rng.normal(size=N),
+        "inflow_gradient": 0.02 * rng.normal(size=(N, 2)),
+    }
+    if hub_kind == "constant":
+        args["hub"] = HubMotion(*(rng.normal(size=3) * s for s in (1.0, 5.0, 20.0, 50.0, 9.81)))
+        args["inflow_gradient"] = args["inflow_gradient"][0]
+        args["control_input"] = 0.05
+        args["inflow_ratio"] = 0.04
+    elif hub_kind == "per-row":
+        args["hub"] = HubMotion(
+            *(rng.normal(size=(N, 3)) * s for s in (1.0, 5.0, 20.0, 50.0, 9.81))
+        )
+    else:
+        args["inflow_gradient"] = None
+    if derivative:  # one random direction per row, in every input
+        for key in ("q", "qd", "qdd", "control_input", "inflow_ratio", "inflow_gradient"):
+            value = args[key]
+            if value is not None:
+                args[key] = value + 1j * H * rng.normal(size=np.shape(value))
+        if "hub" in args:
+            fields = dataclasses.astuple(args["hub"])
+            args["hub"] = HubMotion(*(f + 1j * H * rng.normal(size=f.shape) for f in fields))
+    return args
+
+
+def _assert_same(kernel: BladeLoads, reference: BladeLoads, what: str) -> None:
+    quantities = {f.name: getattr(kernel, f.name) for f in dataclasses.fields(BladeLoads)}
+    expected = {f.name: getattr(reference, f.name) for f in dataclasses.fields(BladeLoads)}
+    for pose_field in dataclasses.fields(kernel.pose):
+        quantities[pose_field.name] = getattr(kernel.pose, pose_field.name)
+        expected[pose_field.name] = getattr(reference.pose, pose_field.name)
+    del quantities["pose"], expected["pose"]
+    for name, value in quantities.items():
+        ref = np.broadcast_to(expected[name], value.shape)
+        assert value.dtype == np.result_type(ref, np.float64), f"{what}: {name} dtype"
+        for part in (np.real, np.imag):
+            r = part(ref)
+            atol = RTOL * float(np.max(np.abs(r)))
+            assert_allclose(
+                part(value), r, rtol=0.0, atol=atol, err_msg=f"{what}: {name}, {part.__name__}"
+            )
+
+
+@pytest.mark.parametrize("derivative", [False, True], ids=["value", "complex-step"])
+@pytest.mark.parametrize("hub_kind", ["hover", "constant", "per-row"])
+@pytest.mark.parametrize("variant", ["preset", "variant", "vacuum"])
+@pytest.mark.parametrize("preset", PRESETS)
+def test_kernel_equals_numpy(preset: str, variant: str, hub_kind: str, derivative: bool) -> None:
+    rotor = _rotor(preset, variant)
+    seed = [PRESETS.index(preset), len(variant), len(hub_kind), derivative]
+    args = _inputs(np.random.default_rng(seed), hub_kind, derivative)
+    what = f"{preset} ({rotor.control.system}), {variant}, hub {hub_kind}"
+    _assert_same(blade_loads(rotor, **args), blade_loads_reference(rotor, **args), what)
+
+
+def test_presets_cover_every_control_system() -> None:
+    systems = {load_config(name).control.system for name in PRESETS}
+    assert systems == set(CONTROL_SYSTEMS)
+
+
+def test_default_inflow_gradient_is_uniform_inflow() -> None:
+    rotor = _rotor("case-III-L", "variant")
+    args = _inputs(np.random.default_rng(3), "hover", derivative=True)
+    zero = blade_loads(rotor, **{**args, "inflow_gradient": np.zeros(2)})
+    none = blade_loads(rotor, **args)
+    assert_allclose(zero.force, none.force, rtol=0.0, atol=0.0)
+    assert_allclose(zero.moment, none.moment, rtol=0.0, atol=0.0)
+
+
+def test_replaced_control_is_repacked() -> None:
+    # dataclasses.replace (the coupled analysis removes failed dampers) rebuilds the packed
+    # constants and the model key
+    rotor = _rotor("case-II", "variant")
+    bare = dataclasses.replace(
+        rotor, control=dataclasses.replace(rotor.control, lag_damping=0.0, lag_stiffness=0.0)
+    )
+    assert bare.key != rotor.key
+    args = _inputs(np.random.default_rng(4), "hover", derivative=False)
+    _assert_same(blade_loads(bare, **args), blade_loads_reference(bare, **args), "no damper")
+
+
+def _x(eq: Any) -> Any:
+    return np.r_[eq.q, eq.control_input, eq.inflow_ratio]
+
+
+@pytest.mark.parametrize(
+    ("preset", "kind", "value", "step"),
+    [
+        ("nominal", "pitch", 0.1, 1e-3),  # inflow solved for
+        ("case-IV-T", "pitch", 0.12, 1e-3),
+        ("air-resonance-IIA", "thrust", 2.0e4, 50.0),  # inflow set by the thrust
+    ],
+)
+def test_equilibrium_tangent_is_the_derivative(
+    preset: str, kind: str, value: float, step: float
+) -> None:
+    cfg = replace_key(load_config(preset), "solver.tolerance", 1e-12)
+    rotor = RotorModel.from_config(cfg)
+    eq = solve_equilibrium(rotor, (kind, value))
+    plus = solve_equilibrium(rotor, (kind, value + step))
+    minus = solve_equilibrium(rotor, (kind, value - step))
+    lam_slope = (plus.inflow_ratio - minus.inflow_ratio) / (2.0 * step)
+    derivative = eq.tangent + eq.inflow_tangent * lam_slope
+    central = (_x(plus) - _x(minus)) / (2.0 * step)
+    # central difference: truncation O(step^2) ~ 1e-6 relative; the solutions' residual
+    # 1e-12 over the step leaves 1e-9
+    scale = np.abs(central) + 1e-6 * np.max(np.abs(central))
+    assert np.max(np.abs(derivative - central) / scale) < 1e-4, f"{preset}, {kind}"
+
+
+@pytest.mark.parametrize("preset", ["nominal", "case-III-T", "air-resonance-IIA"])
+def test_predictor_reaches_the_cold_solution(preset: str) -> None:
+    cfg = load_config(preset)
+    rotor = RotorModel.from_config(cfg)
+    kind, value, step = ("pitch", cfg.analysis.pitch, 0.005)
+    if preset == "air-resonance-IIA":
+        kind, value, step = ("thrust", 2.0e4, 200.0)
+    eq0 = solve_equilibrium(rotor, (kind, value))
+    warm = solve_equilibrium(rotor, (kind, value + step), guess=eq0)
+    cold = solve_equilibrium(rotor, (kind, value + step))
+    assert warm.iterations < cold.iterations
+    assert_allclose(_x(warm), _x(cold), rtol=1e-8, atol=1e-12, err_msg=preset)
+    # another rotor speed: the guess is only a starting point (no predictor)
+    slower = RotorModel.from_config(replace_key(cfg, "rotor.speed_ratio", 0.95))
+    assert slower.key != rotor.key
+    other = solve_equilibrium(slower, (kind, value), guess=eq0)
+    assert_allclose(_x(other), _x(solve_equilibrium(slower, (kind, value))), rtol=1e-8, atol=1e-12)
