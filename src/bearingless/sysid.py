@@ -235,7 +235,7 @@ class Identification:
     channels: tuple[str, ...]  #: coordinate names of the response channels
     t: Array  #: (n,) sample times [s]
     response: Array  #: (C, n) departure from the equilibrium [m, rad]
-    weights: Array  #: (C,) channel weights: 1/l^2 or 1/R^2 for translations, 1 for angles
+    weights: Array  #: (C,) channel weights: 1/l^2 or 1/R^2 for translations, 1 for angles and nu
     fit: DampedSinusoids  #: all identified poles, the dominant first
 
     @property
@@ -312,11 +312,11 @@ def identify(
     Notes
     -----
     Channel weights make amplitudes of different kinds comparable: translations over
-    the flexbeam length ``l`` (blades) or the rotor radius ``R`` (body), angles in rad.
-    With blades that differ (a failed lag damper) the fixed-frame response of a
-    Floquet mode holds the harmonics :math:`\omega + k\Omega`, all with the mode's
-    decay rate; the dominant one is the frequency a Floquet analysis reports
-    (:mod:`bearingless.floquet`, "dominant harmonic").
+    the flexbeam length ``l`` (blades) or the rotor radius ``R`` (body), angles in rad,
+    inflow states (inflow angles ``nu``) as angles. With blades that differ (a failed
+    lag damper) the fixed-frame response of a Floquet mode holds the harmonics
+    :math:`\omega + k\Omega`, all with the mode's decay rate; the dominant one is the
+    frequency a Floquet analysis reports (:mod:`bearingless.floquet`, "dominant harmonic").
     """
     model = sim.model
     if model.n_blades == model.blades:
@@ -329,7 +329,8 @@ def identify(
     weights = np.array(
         [
             1.0 / radius**2 if n in ("X", "Y") else
-            1.0 if n.split("_")[0].split("[")[0] in ("zeta", "beta", "theta", "roll", "pitch")
+            1.0
+            if n.split("_")[0].split("[")[0] in ("zeta", "beta", "theta", "roll", "pitch", "nu")
             else 1.0 / length**2
             for n in names
         ]
