@@ -134,14 +134,16 @@ def pack(model: BladeModel, control: ControlModel) -> KernelConstants:
     ctl[_D_SNUB] = control.snubber_length
     ctl[_C_LAG] = control.lag_damping
     ctl[_K_LAG] = control.lag_stiffness
-    stations = np.column_stack(
-        [
-            model.stations,
-            model.section_chord,
-            model.section_normal,
-            model.lift_weights,
-            model.drag_weights,
-        ]
+    stations = _merged_stations(
+        np.column_stack(
+            [
+                model.stations,
+                model.section_chord,
+                model.section_normal,
+                model.lift_weights,
+                model.drag_weights,
+            ]
+        )
     )
     hover = np.zeros((1, 15))
     hover[0, 8] = model.rotor_speed
@@ -153,6 +155,26 @@ def pack(model: BladeModel, control: ControlModel) -> KernelConstants:
         system=SYSTEM_CODES[control.system],
         hover=hover.astype(complex),
     )
+
+
+def _merged_stations(stations: Array) -> Array:
+    """Return the station rows with each lift station merged with its drag station.
+
+    :class:`bearingless.blade.BladeModel` integrates lift and drag on two sets of
+    Gauss points (lift to the tip-loss station, drag to the tip), the lift set first.
+    Without tip loss they are the same points to a few ulps, and one evaluation of
+    the section wind serves both (half the work); the drag is then taken at the lift
+    station, a relative position change of 1e-15.
+    """
+    G = stations.shape[0] // 2
+    lift, drag = stations[:G], stations[G:]
+    layout = not np.any(lift[:, 8]) and not np.any(drag[:, 7])
+    same = np.allclose(lift[:, :7], drag[:, :7], rtol=1e-14, atol=1e-14)
+    if 2 * G != stations.shape[0] or not (layout and same):
+        return stations
+    merged = lift.copy()
+    merged[:, 8] = drag[:, 8]
+    return merged
 
 
 def hub_rows(hub: HubMotion, n: int, dtype: Any) -> Array:
@@ -381,9 +403,11 @@ def _airloads(
         UT = -_dot(V, e2)
         UP = -_dot(V, e3)
         W = np.sqrt(UT * UT + UP * UP)
-        alpha = -np.arctan(UP / UT)
         q_c = 0.5 * rho * chord * W
-        lift = (q_c * a * alpha) * stations[g, 7]
+        lift = zero  # a drag-only station: no angle of attack needed
+        if stations[g, 7] != 0.0:
+            alpha = -np.arctan(UP / UT)
+            lift = (q_c * a * alpha) * stations[g, 7]
         drag = (q_c * cd0) * stations[g, 8]
         c2 = -UP * lift - UT * drag
         c3 = UT * lift - UP * drag

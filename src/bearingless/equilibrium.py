@@ -71,7 +71,7 @@ logger = logging.getLogger(__name__)
 _COMPLEX_STEP = 1e-30
 #: Complex-step perturbations of the unknowns x = (q, c, lambda), one batch row each.
 _STEPS = 1j * _COMPLEX_STEP * np.eye(8)
-_ZERO_RATES = np.zeros((8, 6))
+_ZERO_RATES = np.zeros((8, 6), dtype=complex)
 
 
 @dataclass(frozen=True, slots=True)
@@ -436,6 +436,7 @@ def solve_equilibrium(
     debug = logger.isEnabledFor(logging.DEBUG)
     R = np.empty(n_unknown)
     J = np.empty((n_unknown, 8))  # column 7: the inflow, also when it is not an unknown
+    T = np.eye(6)
     res_norm = np.inf
     for iteration in range(1, max_iter + 1):
         # Complex step: batch row k perturbs unknown k (row 7 the inflow, always).
@@ -453,24 +454,17 @@ def solve_equilibrium(
         )
         fb_guess = fb
         K_tip = tip_stiffness(fb)
-        H = pose.H[0].real
         # Generalized forces T^T (L_b - L_fb), T = diag(I, H), and their derivatives.
-        unbalance_F = loads.force[0].real - fb.tip_force
-        unbalance_M = loads.moment[0].real - fb.tip_moment
-        R[:3] = unbalance_F
-        R[3:6] = H.T @ unbalance_M
-        dF = loads.force.imag.T / _COMPLEX_STEP  # (3, 8)
-        dM = loads.moment.imag.T / _COMPLEX_STEP
-        dF[:, :3] -= K_tip[:3, :3]
-        dF[:, 3:6] -= K_tip[:3, 3:] @ H
-        dM[:, :3] -= K_tip[3:, :3]
-        dM[:, 3:6] -= K_tip[3:, 3:] @ H
-        J[:3] = dF
-        J[3:6] = H.T @ dM
+        T[3:, 3:] = pose.H[0].real
+        L = np.concatenate((loads.force, loads.moment), axis=1)  # (8, 6)
+        unbalance = L[0].real - np.concatenate((fb.tip_force, fb.tip_moment))
+        R[:6] = T.T @ unbalance
+        dL = L.imag.T / _COMPLEX_STEP  # (6, 8)
+        dL[:, :6] -= K_tip @ T
+        J[:6] = T.T @ dL
         # and the change of H^T itself (zero at the solution, but it keeps Newton
         # quadratic on the way there): rows 3-5 of the batch perturb the angles.
-        dH = pose.H.imag[3:6] / _COMPLEX_STEP  # (3 angles, 3, 3)
-        J[3:6, 3:6] += np.einsum("kji,j->ik", dH, unbalance_M)
+        J[3:6, 3:6] += (unbalance[3:] @ pose.H.imag[3:6]).T / _COMPLEX_STEP
         thrust_c = rotor_thrust(model, loads.aero_force)
         if kind == "pitch":
             th = pitch_075(pose)
@@ -544,7 +538,8 @@ def _limit_rotation(dx: Array) -> float:
 
     A poor start (or a long predictor step) then cannot leave the branch.
     """
-    return min(1.0, 0.2 / max(float(np.max(np.abs(dx[3:6]))), 1e-300))
+    largest = max(abs(float(dx[3])), abs(float(dx[4])), abs(float(dx[5])), 1e-300)
+    return min(1.0, 0.2 / largest)
 
 
 def _operating_point(rotor: RotorModel, target: tuple[str, float]) -> str:

@@ -26,14 +26,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .blade import BLADE_DOFS, ROTATION
+from .blade import BLADE_DOFS
 from .equilibrium import Equilibrium, RotorModel, blade_loads
-from .frames import angular_velocity_matrix
 
 __all__ = ["LinearSystem", "linearize_hub_fixed"]
 
 Array = NDArray[Any]
 _COMPLEX_STEP = 1e-30
+#: Complex steps of (q, q', q'') in the 18 rows of one batch: q in rows 0-5 and so on.
+_DIRECTIONS = np.ascontiguousarray(
+    (1j * _COMPLEX_STEP * np.eye(18)).reshape(18, 3, 6).transpose(1, 0, 2)
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,18 +73,19 @@ def linearize_hub_fixed(rotor: RotorModel, eq: Equilibrium) -> LinearSystem:
         6x6 ``M, C, K`` in the rotating frame, coordinates ``(u, v, w, zeta, beta, theta)``.
     """
     n = 6
-    E = 1j * _COMPLEX_STEP * np.eye(n)
-    Z = np.zeros((n, n))
-    q0 = np.broadcast_to(eq.q, (n, n))
     # Rows 0-5 perturb q, 6-11 the rates, 12-17 the accelerations.
-    q = np.concatenate([q0 + E, q0 + Z, q0 + Z])
-    qd = np.concatenate([Z, E, Z])
-    qdd = np.concatenate([Z, Z, E])
-    loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio)
+    loads = blade_loads(
+        rotor,
+        eq.q + _DIRECTIONS[0],
+        _DIRECTIONS[1],
+        _DIRECTIONS[2],
+        eq.control_input,
+        eq.inflow_ratio,
+    )
     L = np.concatenate([loads.force, loads.moment], axis=1).imag / _COMPLEX_STEP
     dL_dq, dL_dqd, dL_dqdd = L[:n].T, L[n : 2 * n].T, L[2 * n :].T
     T = np.eye(6)
-    T[3:, 3:] = angular_velocity_matrix(*eq.q[ROTATION])
+    T[3:, 3:] = loads.pose.H[n].real  # H at eq.q: row 6 perturbs a rate only
     M = -T.T @ dL_dqdd
     C = -T.T @ dL_dqd
     K = T.T @ (eq.tip_stiffness @ T - dL_dq)
