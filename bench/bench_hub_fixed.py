@@ -1,17 +1,25 @@
 """Benchmark: one hub-fixed point (equilibrium + linearization + eigenvalues).
 
 Targets (issue 4): under 5 ms from cold (no starting guess) and under 2 ms warm-started
-from a neighbouring point (theta_0.75 + 0.005 rad). Run:
+from a neighbouring point (theta_0.75 + 0.005 rad: the guess's tangent predicts the
+new equilibrium). Run:
 
-    python bench/bench_hub_fixed.py [PRESET ...]
+    taskset -c 0 python bench/bench_hub_fixed.py [PRESET ...] [--compile]
 
-Prints the median of repeated runs per preset, in milliseconds, one core.
+Prints, per preset, the median and the best of repeated runs in milliseconds (the best
+is the one to read on a loaded machine: other processes only ever add time), and the
+Newton iterations. ``--compile`` also times, in fresh processes with an empty numba
+cache, the first hub-fixed point (import, compilation, solve) and the compilation of
+the blade-load kernel alone.
 """
 
 from __future__ import annotations
 
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 
 from bearingless.analysis import hub_fixed_modes
@@ -25,28 +33,72 @@ def point(rotor: RotorModel, target: tuple[str, float], guess=None):
     return eq, hub_fixed_modes(rotor, linearize_hub_fixed(rotor, eq))
 
 
-def median_ms(fn, repeat: int = 50) -> float:
+def timings_ms(fn, repeat: int = 50) -> tuple[float, float]:
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return 1e3 * statistics.median(times)
+    return 1e3 * statistics.median(times), 1e3 * min(times)
 
 
-def main(presets: list[str]) -> None:
-    print(f"{'preset':<22} {'cold [ms]':>10} {'warm [ms]':>10} {'iterations cold/warm':>22}")
+# Run in a fresh interpreter: the first point, then the blade kernel's compilation
+# alone (the flexbeam kernels and numba's own start-up already paid by the first part).
+_FIRST_POINT = """
+import time
+t0 = time.perf_counter()
+from bearingless.analysis import analyze
+from bearingless.config import load_config
+analyze(load_config("nominal"))
+print(time.perf_counter() - t0)
+"""
+_KERNEL_ONLY = """
+import time
+import numpy as np
+from bearingless.config import load_config
+from bearingless.equilibrium import RotorModel, blade_loads
+from bearingless.flexbeam import solve_tip_loads
+rotor = RotorModel.from_config(load_config("nominal"))
+solve_tip_loads(rotor.flexbeam, np.zeros(3), np.zeros(3))
+z = np.zeros((1, 6), dtype=complex)
+t0 = time.perf_counter()
+blade_loads(rotor, z, z, z, 0.0, 0.0)
+print(time.perf_counter() - t0)
+"""
+
+
+def compile_seconds(script: str) -> float:
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run(
+            [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+        )
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def main(presets: list[str], compile_times: bool) -> None:
+    print(
+        f"{'preset':<22} {'cold median/best [ms]':>22} {'warm median/best [ms]':>22} "
+        f"{'iterations cold/warm':>21}"
+    )
     for name in presets:
         cfg = load_config(name)
         rotor = RotorModel.from_config(cfg)
         theta = cfg.analysis.pitch
         eq0, _ = point(rotor, ("pitch", theta))  # JIT warm-up and the neighbour
         eq1, _ = point(rotor, ("pitch", theta + 0.005), eq0)
-        cold = median_ms(lambda r=rotor, t=theta: point(r, ("pitch", t)))
-        warm = median_ms(lambda r=rotor, t=theta, g=eq0: point(r, ("pitch", t + 0.005), g))
-        print(f"{name:<22} {cold:>10.2f} {warm:>10.2f} {eq0.iterations:>12}/{eq1.iterations}")
+        cold = timings_ms(lambda r=rotor, t=theta: point(r, ("pitch", t)))
+        warm = timings_ms(lambda r=rotor, t=theta, g=eq0: point(r, ("pitch", t + 0.005), g))
+        print(
+            f"{name:<22} {cold[0]:>12.2f} / {cold[1]:<7.2f} {warm[0]:>12.2f} / {warm[1]:<7.2f} "
+            f"{eq0.iterations:>12}/{eq1.iterations}"
+        )
+    if compile_times:
+        print(f"first hub-fixed point, empty numba cache: {compile_seconds(_FIRST_POINT):.1f} s")
+        print(f"blade-load kernel compilation alone: {compile_seconds(_KERNEL_ONLY):.1f} s")
 
 
 if __name__ == "__main__":
     default = ["nominal", "case-II", "case-III-L", "case-III-T", "case-IV-L", "case-IV-T"]
-    main(sys.argv[1:] or default)
+    args = [a for a in sys.argv[1:] if a != "--compile"]
+    main(args or default, "--compile" in sys.argv[1:])

@@ -7,10 +7,10 @@ computes with whole-batch array operations
 :func:`bearingless.blade.inertia_gravity_loads`, the airloads of
 :func:`bearingless.aero.aerodynamic_loads`, the control-system loads of
 :func:`bearingless.control.control_loads` and the lag damper's moment of
-:func:`bearingless.control.lag_damper_loads`), with the same equations in the same
-order. It exists for speed: the numpy version's cost is numpy's per-call overhead on
-small arrays (about 150 operations per evaluation), not arithmetic. The numpy
-implementation stays the reference and the test oracle (``tests/test_blade_kernel.py``).
+:func:`bearingless.control.lag_damper_loads`), with the same equations. It exists for
+speed: the numpy version's cost is numpy's per-call overhead on small arrays (about 150
+operations per evaluation), not arithmetic. The numpy implementation stays the
+reference and the test oracle (``tests/test_blade_kernel.py``).
 
 The kernel computes in complex128: complex-step derivatives need it, and real input
 runs with zero imaginary parts, which gives the real results (exactly for ``+ - * /``,
@@ -167,10 +167,11 @@ def _merged_stations(stations: Array) -> Array:
     station, a relative position change of 1e-15.
     """
     G = stations.shape[0] // 2
+    if stations.shape[0] != 2 * G:
+        return stations
     lift, drag = stations[:G], stations[G:]
     layout = not np.any(lift[:, 8]) and not np.any(drag[:, 7])
-    same = np.allclose(lift[:, :7], drag[:, :7], rtol=1e-14, atol=1e-14)
-    if 2 * G != stations.shape[0] or not (layout and same):
+    if not (layout and np.allclose(lift[:, :7], drag[:, :7], rtol=1e-14, atol=1e-14)):
         return stations
     merged = lift.copy()
     merged[:, 8] = drag[:, 8]
@@ -233,9 +234,7 @@ def evaluate(
     if inflow_gradient is not None:
         parts.append(inflow_gradient)
     real = np.result_type(*parts).kind != "c"
-    # One specialization only (compile time): real input runs with zero imaginary parts,
-    # which gives the real results (exactly for + - * / sqrt, arctan to an ulp).
-    dtype = np.complex128
+    dtype = np.complex128  # also for real input (module docstring)
     n = q.shape[0]
     q = np.ascontiguousarray(q, dtype=dtype)
     qd = np.ascontiguousarray(qd, dtype=dtype)

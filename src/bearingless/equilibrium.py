@@ -22,6 +22,13 @@ generalized forces of the virtual work :math:`\delta W = \delta r_P\cdot F +
 exact: complex-step derivatives of the blade loads, the exact flexbeam tangent
 stiffness, and the derivative of :math:`H^T` acting on the moment unbalance.
 
+Continuation: differentiating :math:`R(x(v), v) = 0` with respect to the target value
+:math:`v` gives the exact tangent :math:`dx/dv = J^{-1} e_c`, :math:`e_c` the unit vector
+of the target row (the seventh), from the converged Jacobian: one more solve with it.
+A neighbouring point of the same model starts Newton from the predictor
+:math:`x_0 = x_g + (dx/dv)(v - v_g)` (plus the response to the inflow change when the
+thrust sets the inflow), so its first residual is of second order in the step.
+
 The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) angle of the
 [H79] sequence of the blade frame in hub axes, :math:`C_{hub,blade} = R_3 R_2 R_1(\theta_{0.75})`
 (the twist is zero at 0.75 R); for small elastic angles it is the paper's
@@ -377,7 +384,10 @@ def solve_equilibrium(
         ``("pitch", theta_0.75 [rad])`` or ``("thrust", T [N])``; default the
         configuration's ``analysis.pitch``.
     guess
-        A neighbouring equilibrium to start from (continuation in a sweep).
+        A neighbouring equilibrium to start from (continuation in a sweep). Solved for
+        the same model (:attr:`RotorModel.key`) and target kind, its tangent predicts
+        the solution at the new target value to first order; otherwise Newton starts
+        at the guess itself.
 
     Returns
     -------
