@@ -2,14 +2,19 @@
 
 Targets (issue 6): a warm-started sweep costs under 2 ms per point hub-fixed and under
 10 ms coupled (b = 4); ``--jobs 2`` is at least 1.7x faster than ``--jobs 1`` on a
-400-point sweep; ``bearingless figures`` makes all 13 figures in under 60 s on two cores.
-Run (the guard below is needed: parallel runs spawn processes that import this file):
+400-point sweep, wall clock, through the API and the command line; ``bearingless
+figures`` makes all 13 figures in under 60 s on two cores. Run:
 
-    python bench/bench_sweep.py [--repeat N] [--skip-figures]
+    python bench/bench_sweep.py [--repeat N] [--skip-figures] [--parallel-only]
 
 Prints, for each measurement, the best of ``N`` repeats (default 3; on a shared machine
-the best is the least disturbed) and, for the parallel comparison, both timings of each
-repeat, taken back to back so that a change of load hits both.
+the best is the least disturbed). The parallel comparisons time ``jobs=1`` and
+``jobs=2`` back to back in each repeat, so that a change of load hits both, and report
+the CPU time that other processes used meanwhile (from ``/proc/stat``; a fair repeat
+has about 0), the ratio of each repeat, their median and the ratio of the best times.
+The timed ``jobs=2`` runs include starting the worker processes; the command-line ones
+are whole processes (``python -m bearingless sweep ...``), interpreter start included,
+and also report the sweep's own time as the command prints it.
 """
 
 from __future__ import annotations
@@ -18,7 +23,10 @@ import argparse
 import math
 import multiprocessing
 import os
+import re
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -85,6 +93,15 @@ def per_point(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
     )
 
 
+def _ratios(rows: list[tuple[float, float]], repeat: int) -> str:
+    s, p = min(r[0] for r in rows), min(r[1] for r in rows)
+    median = statistics.median(a / b for a, b in rows)
+    return (
+        f"best of {repeat}: jobs 1 {s:.2f} s, jobs 2 {p:.2f} s, ratio of the best {s / p:.2f}x, "
+        f"median ratio {median:.2f}x"
+    )
+
+
 def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
     """Time jobs=1 and jobs=2 back to back: wall and CPU time, workers included."""
     cfg = load_config(preset)
@@ -101,24 +118,51 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
         b1, c1, t1 = machine_busy(), own_cpu(), time.perf_counter()
         two = sweep(cfg, vary, jobs=2)
         t2 = time.perf_counter()
-        time.sleep(0.5)  # let the workers exit, so that their CPU time is counted
-        b2, c2 = machine_busy(), own_cpu()
+        b2, c2 = machine_busy(), own_cpu()  # the workers have exited: their time counts
         rows.append((t1 - t0, t2 - t1))
         same = all(
             (p.modes is None and q.modes is None)
             or np.array_equal(p.modes.eigenvalues, q.modes.eigenvalues)
             for p, q in zip(serial.points, two.points, strict=True)
         )
+        refined = sum(len(t.refined) for t in serial.tracking)
         # the other processes' CPU time during each run: a fair comparison needs ~0
         other = ((b1 - b0) - (c1 - c0), (b2 - b1) - (c2 - c1))
         print(
-            f"{preset:<22} {values.size:>5} points: jobs 1 {t1 - t0:6.2f} s "
-            f"(CPU {c1 - c0:5.2f} s, others {other[0]:5.2f}), jobs 2 {t2 - t1:6.2f} s "
-            f"(CPU {c2 - c1:5.2f} s, others {other[1]:5.2f}), speedup "
-            f"{(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
+            f"{preset:<22} {values.size:>5} points ({refined} refined steps): "
+            f"jobs 1 {t1 - t0:6.2f} s (CPU {c1 - c0:5.2f} s, others {other[0]:5.2f}), "
+            f"jobs 2 {t2 - t1:6.2f} s (CPU {c2 - c1:5.2f} s, others {other[1]:5.2f}), "
+            f"ratio {(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
         )
-    s, p = min(r[0] for r in rows), min(r[1] for r in rows)
-    print(f"{'':<22} best of {repeat}: jobs 1 {s:.2f} s, jobs 2 {p:.2f} s, speedup {s / p:.2f}x")
+    print(f"{'':<22} {_ratios(rows, repeat)}")
+
+
+def command_line(preset: str, vary: str, repeat: int) -> None:
+    """Time ``python -m bearingless sweep PRESET --vary VARY --jobs N``, N = 1 and 2."""
+    rows, inner = [], []
+    for _ in range(repeat):
+        timed = []
+        for jobs in (1, 2):
+            argv = [sys.executable, "-m", "bearingless", "sweep", preset, "--vary", vary]
+            b0, c0, t0 = machine_busy(), own_cpu(), time.perf_counter()
+            out = subprocess.run(
+                [*argv, "--jobs", str(jobs)], capture_output=True, text=True, check=True
+            ).stdout
+            b1, c1, t1 = machine_busy(), own_cpu(), time.perf_counter()
+            found = re.search(r"failed, ([0-9.]+) s$", out.splitlines()[0])
+            seconds = float(found.group(1)) if found else math.nan
+            timed.append((t1 - t0, seconds, c1 - c0, (b1 - b0) - (c1 - c0)))
+        (w1, s1, cpu1, o1), (w2, s2, cpu2, o2) = timed
+        rows.append((w1, w2))
+        inner.append((s1, s2))
+        print(
+            f"bearingless sweep {preset} --vary {vary}: --jobs 1 {w1:5.2f} s (sweep {s1:4.2f} s, "
+            f"CPU {cpu1:4.2f} s, others {o1:4.2f}), --jobs 2 {w2:5.2f} s (sweep {s2:4.2f} s, "
+            f"CPU {cpu2:4.2f} s, others {o2:4.2f}), ratio {w1 / w2:4.2f}x "
+            f"(sweep alone {s1 / s2:4.2f}x)"
+        )
+    print(f"{'whole processes:':<22} {_ratios(rows, repeat)}")
+    print(f"{'sweep as printed:':<22} {_ratios(inner, repeat)}")
 
 
 def figures(repeat: int) -> None:
@@ -140,17 +184,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--skip-figures", action="store_true")
+    parser.add_argument("--parallel-only", action="store_true", help="only jobs 1 against 2")
     args = parser.parse_args()
     print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the start")
-    per_point("nominal", "analysis.pitch", np.linspace(0.0, 0.3, 121), args.repeat)
-    per_point("case-III-T", "analysis.pitch", np.linspace(0.0, 0.3, 121), args.repeat)
-    per_point("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
-    per_point("ground-resonance-IIB", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
     pitch = "analysis.pitch"
+    if not args.parallel_only:
+        per_point("nominal", pitch, np.linspace(0.0, 0.3, 121), args.repeat)
+        per_point("case-III-T", pitch, np.linspace(0.0, 0.3, 121), args.repeat)
+        per_point("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
+        per_point(
+            "ground-resonance-IIB", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat
+        )
+    # the criterion: a 400-point hub-fixed sweep, through the API and the command line
     parallel("nominal", pitch, np.linspace(0.0, 0.3, 400), args.repeat)
-    parallel("nominal", pitch, np.linspace(0.0, 0.3, 1600), args.repeat)
+    command_line("nominal", f"{pitch}=0:0.3:400", args.repeat)
     parallel("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 400), 1)
-    if not args.skip_figures:
+    if not args.parallel_only:
+        parallel("nominal", pitch, np.linspace(0.0, 0.3, 1600), 1)
+    if not (args.skip_figures or args.parallel_only):
         figures(args.repeat)
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
 

@@ -51,11 +51,9 @@ True
 from __future__ import annotations
 
 import math
-import multiprocessing
 import numbers
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, fields
 from typing import Any, TypeVar
 
@@ -63,6 +61,8 @@ import numpy as np
 from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
+from ._sweep_workers import _caller_runs as _caller_runs  # for bearingless.figures
+from ._sweep_workers import _Workers
 from ._validate import Integer, check_keys
 from .analysis import StabilityResult, analyze
 from .config import SECTIONS, Config, config_to_dict, replace_key
@@ -530,100 +530,6 @@ def _indexed_refinement(task: tuple[int, _Refinement]) -> tuple[int, list[Modes]
 # --------------------------------------------------------------------------- execution
 
 
-class _Workers:
-    """Where tasks run: here, on spawned worker processes with this one, or on Dask.
-
-    ``run(fn, tasks, done)`` calls ``fn`` on every task and ``done(result)`` in this
-    process as each finishes, in any order. With ``jobs > 1``, ``jobs - 1`` spawned
-    worker processes take tasks from the front while this process takes them from the
-    back ("caller runs") until they meet: ``jobs`` cores are busy, and the second or so
-    that a spawned interpreter needs to import numpy, scipy and numba and load the
-    cached kernels overlaps with useful work instead of being waited for. The pool is
-    started at the first batch and kept for the next ones (the refinement of the
-    tracks) until :meth:`close`. 'spawn' (not 'fork') because the caller may have
-    threads (a Dask client, a GUI), and it behaves the same on every platform; a script
-    that runs sweeps with ``jobs > 1`` needs the usual ``if __name__ == "__main__":``
-    guard.
-    """
-
-    def __init__(self, jobs: int, client: Any = None) -> None:
-        self.jobs = jobs
-        self.client = client
-        self._executor: ProcessPoolExecutor | None = None
-
-    def __enter__(self) -> _Workers:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def close(self) -> None:
-        """Let the worker processes go (they exit on their own once idle)."""
-        if self._executor is not None:
-            self._executor.shutdown(wait=False, cancel_futures=True)
-            self._executor = None
-
-    def run(self, fn: Callable[[_T], _R], tasks: Sequence[_T], done: Callable[[_R], None]) -> None:
-        """Run ``fn`` on every task, calling ``done`` with each result here."""
-        if self.client is not None:
-            _run_dask(self.client, fn, tasks, done)
-            return
-        if self.jobs <= 1 or len(tasks) <= 1:
-            for task in tasks:
-                done(fn(task))
-            return
-        if self._executor is None:
-            context = multiprocessing.get_context("spawn")
-            self._executor = ProcessPoolExecutor(max_workers=self.jobs - 1, mp_context=context)
-        futures: list[Future[_R]] = [self._executor.submit(fn, t) for t in tasks]
-        pending = list(range(len(tasks)))
-
-        def collect(block: bool) -> None:
-            for i in list(pending):
-                if block or futures[i].done():
-                    done(futures[i].result())
-                    pending.remove(i)
-
-        try:
-            for i in reversed(range(len(tasks))):
-                if i in pending and futures[i].cancel():  # not started by a worker: here
-                    pending.remove(i)
-                    done(fn(tasks[i]))
-                collect(block=False)
-            collect(block=True)
-        except BaseException:
-            for f in futures:
-                f.cancel()
-            raise
-
-
-def _caller_runs(
-    fn: Callable[[_T], _R], tasks: Sequence[_T], jobs: int, done: Callable[[_R], None]
-) -> None:
-    """Run one batch of tasks on ``jobs`` cores (see :class:`_Workers`)."""
-    with _Workers(jobs) as workers:
-        workers.run(fn, tasks, done)
-
-
-def _run_dask(
-    client: Any, fn: Callable[[_T], _R], tasks: Sequence[_T], done: Callable[[_R], None]
-) -> None:
-    """Submit every task to a ``distributed.Client`` and collect them as they finish."""
-    try:
-        import distributed
-    except ImportError as error:  # pragma: no cover - a client implies distributed
-        raise ConfigError(
-            "client: needs dask.distributed (pip install 'bearingless[dask]')"
-        ) from error
-    futures = [client.submit(fn, t, pure=False) for t in tasks]
-    as_completed: Callable[[list[Any]], Iterable[Any]] = distributed.as_completed
-    try:
-        for f in as_completed(futures):
-            done(f.result())
-    finally:
-        client.cancel([f for f in futures if not f.done()])
-
-
 def sweep(
     cfg: Config,
     vary: Mapping[str, Any],
@@ -655,6 +561,10 @@ def sweep(
         fastest) when true, else the lists moved together point by point (equal lengths).
     jobs
         Local processes, the calling one included (1: serial). Same result as serial.
+        On Linux the workers are forked from this process (ready in milliseconds);
+        elsewhere, or while this process runs other threads, spawned (about a second
+        each to start, and a script then needs the ``if __name__ == "__main__":``
+        guard). See ``docs/sweeps.md``, "Parallel and distributed runs".
     client
         A ``distributed.Client``: run the chunks on its cluster instead (``jobs`` is
         then ignored). Same result as serial.
