@@ -23,6 +23,10 @@ discrete equations.
 
 Symbols: ``F`` tip force [N], ``C0`` = ``C_hub_root``, ``EA, GJ, EIf, EIl`` [N, N m^2]
 and their reciprocals ``iEA, ...``.
+
+numba's disk cache is keyed on the contents of each function's own file: the compiled
+callers in :mod:`bearingless._flexbeam_shooting` keep their cached copy of a kernel
+changed here until that file changes too (or the ``__pycache__`` entries are removed).
 """
 
 from __future__ import annotations
@@ -311,6 +315,10 @@ def integrate(
     KY = np.empty((ns, nd, N_STATE))
     yt = np.empty(N_STATE)
     Yt = np.empty((nd, N_STATE))
+    # the sensitivities as flat views: one contiguous loop per stage combination,
+    # which the compiler vectorizes (the same operations in the same order)
+    nf = nd * N_STATE
+    Yf, Ytf, KYf = Y.reshape(nf), Yt.reshape(nf), KY.reshape((ns, nf))
     ys[i0, :] = y
     for i in range(i0, i1):
         s0 = nodes[i]
@@ -320,16 +328,15 @@ def integrate(
         dw = st[g + 1] - w0
         for j in range(ns):
             yt[:] = y
-            Yt[:, :] = Y
+            Ytf[:] = Yf
             for q in range(j):
                 aq = A[j, q]
                 if aq != 0.0:
                     ha = h * aq
                     for e in range(N_STATE):
                         yt[e] += ha * K[q, e]
-                    for d in range(nd):
-                        for e in range(N_STATE):
-                            Yt[d, e] += ha * KY[q, d, e]
+                    for e in range(nf):
+                        Ytf[e] += ha * KYf[q, e]
             # stiffnesses at the stage point, linear between table stations
             t = (s0 + c[j] * h - w0) / dw
             EA = tab[g, 0] + t * (tab[g + 1, 0] - tab[g, 0])
@@ -343,9 +350,8 @@ def integrate(
                 hb = h * bj
                 for e in range(N_STATE):
                     y[e] += hb * K[j, e]
-                for d in range(nd):
-                    for e in range(N_STATE):
-                        Y[d, e] += hb * KY[j, d, e]
+                for e in range(nf):
+                    Yf[e] += hb * KYf[j, e]
         ys[i + 1, :] = y
 
 
