@@ -2,14 +2,19 @@
 
 Run from the repository root (one core, BLAS single-threaded)::
 
-    taskset -c 0 .venv/bin/python bench/bench_flexbeam.py
+    taskset -c 0 .venv/bin/python bench/bench_flexbeam.py [pose | steps]
+
+(``pose``: only the warm pose solves; ``steps``: only the accuracy of 8/16/32 steps for
+the presets' flexbeams; ``PYTHONPATH=<another checkout>/src`` times another version.)
 
 The typical loaded case: the flexbeam of the nominal configuration (l = 0.5 m, EA = 2e8
 N, EI_flap = 2e4, EI_lag = 4e5, GJ = 1.5e3 N m^2) under a blade's centrifugal force
 (m = 30 kg at 2.5 m, 44.4 rad/s: 1.5e5 N) and flap and lag moments of 1e3 N m.
 Accuracy is the tip-displacement error against a converged reference (RK8 with 512
 steps, tol 1e-13), relative to |u_ref|; the stiffness error is per entry, scaled by
-sqrt(K_ii K_jj). Times are the best of five repeats of the mean of many calls.
+sqrt(K_ii K_jj). Times are the best of five repeats of the mean of many calls, in CPU
+time of the process (the same as wall time on a quiet core, and less disturbed by other
+processes on a shared one).
 """
 
 from __future__ import annotations
@@ -31,6 +36,7 @@ from scipy.optimize import least_squares  # noqa: E402
 
 from bearingless import _flexbeam_kernel as kern  # noqa: E402
 from bearingless import _flexbeam_model as model  # noqa: E402
+from bearingless import _flexbeam_shooting as shooting  # noqa: E402
 from bearingless.flexbeam import (  # noqa: E402
     FlexbeamProperties,
     FlexbeamSolution,
@@ -41,27 +47,115 @@ from bearingless.flexbeam import (  # noqa: E402
     tip_stiffness_perturbation,
 )
 from bearingless.flexbeam_paper import solve_tip_loads_paper  # noqa: E402
-from bearingless.frames import angles_from_rotation, rotation_from_angles  # noqa: E402
+from bearingless.frames import (  # noqa: E402
+    angles_from_rotation,
+    rotation_from_angles,
+    rotation_from_vector,
+    vector_from_rotation,
+)
 
 PROPS = FlexbeamProperties.uniform(0.5, 2e8, 2e4, 4e5, 1.5e3)
 FORCE = np.array([30.0 * 2.5 * 44.4**2, 0.0, 0.0])  # 1.48e5 N
 MOMENT = np.array([0.0, -1e3, 1e3])  # flap up, lead
+#: The flexbeam tolerance of the blade equilibrium (equilibrium.solve_equilibrium:
+#: 0.1 tol F0 / EA with tol = 1e-10 and F0 the centrifugal force): 7.4e-15.
+TOL_EQUILIBRIUM = 0.1 * 1e-10 * FORCE[0] / PROPS.axial_stiffness
 
 
 def best_time(fn: Callable[[], object], seconds: float = 0.4) -> float:
     """Return the best of five means [s] of ``fn()``, each repeat about ``seconds``/5."""
     fn()
-    t = time.perf_counter()
+    t = time.process_time()
     fn()
-    once = max(time.perf_counter() - t, 1e-6)
+    once = max(time.process_time() - t, 1e-6)
     n = max(1, int(seconds / 5 / once))
     best = np.inf
     for _ in range(5):
-        t = time.perf_counter()
+        t = time.process_time()
         for _ in range(n):
             fn()
-        best = min(best, (time.perf_counter() - t) / n)
+        best = min(best, (time.process_time() - t) / n)
     return best
+
+
+def integrations(fn: Callable[[], object]) -> tuple[int, int]:
+    """Return the integrations ``fn()`` makes: (with sensitivities, state only)."""
+    count = [0, 0]
+    integrate = shooting.integrate_segments
+
+    def counted(*args: object) -> None:
+        count[0 if args[12] or args[13] else 1] += 1
+        integrate(*args)  # type: ignore[arg-type]
+
+    shooting.integrate_segments = counted  # type: ignore[assignment]
+    try:
+        fn()
+    finally:
+        shooting.integrate_segments = integrate
+    return count[0], count[1]
+
+
+def warm_pose() -> None:
+    """Print the cost of solve_tip_pose from a neighbouring solution (the equilibrium's call).
+
+    The neighbour is the typical case; the pose moves by ``rel`` of itself (displacement
+    times ``1 + rel``, rotation vector times ``1 + rel``), as one Newton step of the
+    blade equilibrium moves it near convergence. Tolerances: the default 1e-10 and the
+    equilibrium's (neighbour converged to the same).
+    """
+    print("solve_tip_pose from a neighbouring solution (pose times 1 + rel), with K:")
+    print(f"  {'rel':>6} {'tol':>8} {'ms/call':>8} {'iterations':>10} {'integrations':>22}")
+    for tol in (1e-10, TOL_EQUILIBRIUM):
+        base = solve_tip_loads(PROPS, FORCE, MOMENT, tol=tol)
+        phi = vector_from_rotation(base.tip_rotation)
+        for rel in (1e-3, 1e-4, 1e-5, 1e-6):
+            u = base.tip_displacement * (1.0 + rel)
+            C = rotation_from_vector(phi * (1.0 + rel))
+            solve = functools.partial(solve_tip_pose, PROPS, u, C, guess=base, tol=tol)
+            t, sol, (full, state) = best_time(solve), solve(), integrations(solve)
+            print(f"  {rel:6.0e} {tol:8.1e} {1e3 * t:8.3f} {sol.iterations:10d} "
+                  f"{f'{full} with K, {state} state only':>22}")  # fmt: skip
+    print()
+
+
+def steps_for_presets() -> None:
+    """Print the error of 8, 16 and 32 steps at each preset's equilibrium pose.
+
+    The pose solve of the blade equilibrium (its tolerance) against 512 steps: the tip
+    loads relative to ``|F|`` and ``|M|``, the stiffness per entry scaled by
+    ``sqrt(K_ii K_jj)``; and the cost of a warm solve at a neighbouring pose (``u``
+    times ``1 + 1e-5``) with that many steps.
+    """
+    from bearingless.config import load_config
+    from bearingless.equilibrium import RotorModel, solve_equilibrium
+
+    print("steps: errors at the presets' equilibrium poses against 512 steps (pose solve)")
+    print(
+        f"  {'preset':<22} {'steps':>5} {'F error':>9} {'M error':>9} {'K error':>9} {'ms warm':>7}"
+    )
+    seen: set[bytes] = set()
+    for name in ("nominal", "case-II", "case-III-L", "case-III-T", "case-IV-L", "case-IV-T"):
+        rotor = RotorModel.from_config(load_config(name))
+        eq = solve_equilibrium(rotor)
+        props, u, C = rotor.flexbeam, eq.flexbeam.tip_displacement, eq.flexbeam.tip_rotation
+        if (key := np.r_[u, C.ravel()].round(12).tobytes()) in seen:
+            continue
+        seen.add(key)
+        tol = 0.1 * 1e-10 * float(np.linalg.norm(eq.flexbeam.tip_force)) / props.axial_stiffness
+        ref = solve_tip_pose(props, u, C, guess=eq.flexbeam, steps=512, tol=tol)
+        K_ref = tip_stiffness(ref)
+        d = np.sqrt(np.abs(np.diag(K_ref)))
+        for steps in (8, 16, 32):
+            sol = solve_tip_pose(props, u, C, guess=eq.flexbeam, steps=steps, tol=tol)
+            e_F = np.max(np.abs(sol.tip_force - ref.tip_force)) / np.linalg.norm(ref.tip_force)
+            e_M = np.max(np.abs(sol.tip_moment - ref.tip_moment)) / np.linalg.norm(ref.tip_moment)
+            e_K = np.max(np.abs(tip_stiffness(sol) - K_ref) / np.outer(d, d))
+            near = functools.partial(
+                solve_tip_pose, props, u * (1.0 + 1e-5), C, guess=sol, steps=steps, tol=tol
+            )
+            t = best_time(near)
+            print(f"  {name:<22} {steps:5d} {e_F:9.1e} {e_M:9.1e} {e_K:9.1e} {1e3 * t:7.3f}")
+    print()
 
 
 def errors(sol: FlexbeamSolution, K: np.ndarray, ref: FlexbeamSolution) -> tuple[float, float]:
@@ -216,15 +310,12 @@ def main() -> None:
         print(f"  [H79] {p[1]} (u error {p[2]:.1e}, {1e3 * p[4]:.1f} ms) vs exact {e[1]} "
               f"(u error {e[2]:.1e}, {1e3 * e[4]:.3f} ms): {p[4] / e[4]:.0f}x")  # fmt: skip
     print()
-    base = solve_tip_loads(PROPS, FORCE, MOMENT)
-    t_pose = best_time(
-        lambda: solve_tip_pose(PROPS, base.tip_displacement * 1.001, base.tip_rotation, guess=base)
-    )
-    print(f"solve_tip_pose warm-started at a neighbouring pose (+0.1 % u): {1e3 * t_pose:.3f} ms")
+    warm_pose()
     print(jit_times())
     print()
     integrator_choice()
+    steps_for_presets()
 
 
 if __name__ == "__main__":
-    main()
+    {"pose": warm_pose, "steps": steps_for_presets}.get(sys.argv[-1], main)()

@@ -9,6 +9,7 @@ from __future__ import annotations
 import doctest
 import functools
 import json
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -19,7 +20,7 @@ from numpy.testing import assert_allclose
 
 import oracles
 from bearingless import _flexbeam_kernel as kern
-from bearingless import _flexbeam_model, flexbeam
+from bearingless import _flexbeam_model, _flexbeam_shooting, flexbeam
 from bearingless.errors import ConfigError, ConvergenceError
 from bearingless.flexbeam import (
     FlexbeamProperties,
@@ -371,6 +372,153 @@ def test_solve_tip_pose_warm_start_from_a_neighbouring_pose() -> None:
     assert warm.iterations < cold.iterations
     assert warm.iterations <= 3
     assert_allclose(warm.tip_force, cold.tip_force, atol=1e-8)
+
+
+def scaled_pose(base: FlexbeamSolution, rel: float) -> tuple[np.ndarray, np.ndarray]:
+    """Return the pose of ``base`` with displacement and rotation vector times 1 + rel."""
+    phi = vector_from_rotation(base.tip_rotation)
+    return base.tip_displacement * (1.0 + rel), rotation_from_vector(phi * (1.0 + rel))
+
+
+def count_integrations(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """Count the integrations from here on: [with sensitivities, of the state only]."""
+    count = [0, 0]
+    integrate = _flexbeam_shooting.integrate_segments
+
+    def counted(*args: object) -> None:
+        count[0 if args[12] or args[13] else 1] += 1
+        integrate(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(_flexbeam_shooting, "integrate_segments", counted)
+    return count
+
+
+@pytest.mark.parametrize("rel", [1e-1, 1e-3, 1e-5, 1e-7])
+@pytest.mark.parametrize("tol", [1e-10, 1e-14])
+def test_warm_pose_from_the_stiffness_equals_newton_from_the_neighbour(
+    rel: float, tol: float
+) -> None:
+    # the predictor and chord steps (from the neighbour's exact K) against the plain
+    # Newton from the neighbour's loads (the same neighbour without K): both meet the pose
+    # to tol (l, rad) on a problem whose loads are EA l = 1e3 times the positions, so
+    # they agree to 1e3 tol in F and, with the condition ~1e2 of K, 1e5 tol in K
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D, tol=tol)
+    u, C = scaled_pose(base, rel)
+    warm = solve_tip_pose(PROPS_3D, u, C, guess=base, tol=tol)
+    newton = solve_tip_pose(PROPS_3D, u, C, guess=replace(base, stiffness=None), tol=tol)
+    atol = max(1e3 * tol, 1e-12)
+    assert warm.residual <= tol
+    assert_allclose(warm.tip_force, newton.tip_force, atol=atol)
+    assert_allclose(warm.tip_moment, newton.tip_moment, atol=atol)
+    assert scaled_error(tip_stiffness(warm), tip_stiffness(newton)) < max(1e5 * tol, 1e-10)
+    # and K is the exact tangent of the state returned, as from a dead-load solve there
+    dead = solve_tip_loads(PROPS_3D, warm.tip_force, warm.tip_moment, tol=1e-14)
+    assert scaled_error(tip_stiffness(warm), tip_stiffness(dead)) < max(1e5 * tol, 1e-10)
+
+
+@pytest.mark.parametrize(
+    ("rel", "with_k", "state_only"),
+    [(1e-3, 1, 4), (1e-5, 1, 1), (1e-7, 1, 1)],
+    ids=["rel=1e-3", "rel=1e-5", "rel=1e-7"],
+)
+def test_warm_pose_integrates_with_sensitivities_once(
+    rel: float, with_k: int, state_only: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # the blade equilibrium's call: a neighbour converged to round-off, a pose change of
+    # one outer Newton step. Newton from the neighbour's loads integrates the
+    # sensitivities 2-3 times; from the predictor, chord steps integrate the state alone
+    # (measured: 4, 1, 1 of them here) and the converged state once with them, for K.
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D, tol=1e-14)
+    u, C = scaled_pose(base, rel)
+    count = count_integrations(monkeypatch)
+    sol = solve_tip_pose(PROPS_3D, u, C, guess=base, tol=1e-14)
+    assert sol.residual <= 1e-14
+    assert count[0] == with_k
+    assert count[1] <= state_only
+
+
+def test_neighbour_start_is_second_order_and_its_jacobian_exact() -> None:
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D, tol=1e-14)
+    assert base.stiffness is not None
+    g = _flexbeam_model.grid(PROPS_3D, 32)
+    errors, steps = [], np.array([1e-2, 5e-3, 2.5e-3])
+    for rel in steps:
+        u, C = scaled_pose(base, rel)
+        loads, jac_inv = np.empty(6), np.empty((6, 6))
+        _flexbeam_shooting.neighbour_start(
+            base.stiffness, base.tip_force, base.tip_moment, base.positions[-1],
+            base.tip_rotation, u - base.tip_displacement, C, g.length, g.cm, loads, jac_inv,
+        )  # fmt: skip
+        exact = solve_tip_pose(PROPS_3D, u, C, guess=base, tol=1e-14)
+        errors.append(np.max(np.abs(loads - np.r_[exact.tip_force, exact.tip_moment])))
+    # (F, M) + K (du, dphi) is the tangent: its error is O(rel^2) (slope 2 within 0.2)
+    assert abs(log_slope(steps, np.array(errors)) - 2.0) < 0.2, errors
+    # and jac_inv is the inverse of the exact scaled Jacobian of the pose system at the
+    # neighbour (target: its own tip), from K by exact algebra: round-off times ~1e2
+    sh = _flexbeam_model.Shooting(g, _flexbeam_model.segment_nodes(g, 1.0))
+    sh.start(base.tip_force, base.tip_moment, base)
+    tip = base.positions[-1]
+    _, J = sh.evaluate(_flexbeam_shooting.POSE, np.zeros(3), tip, base.rotations[-1], True, True)
+    assert_allclose(jac_inv @ J, np.eye(6), atol=1e-11)
+
+
+def test_tip_residual_is_the_tip_rows_of_the_pose_system() -> None:
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D)
+    g = _flexbeam_model.grid(PROPS_3D, 32)
+    sh = _flexbeam_model.Shooting(g, _flexbeam_model.segment_nodes(g, 1.0))
+    sh.start(base.tip_force, base.tip_moment, base)
+    r_t = base.positions[-1] + [1e-3, -2e-3, 3e-3]
+    C_t = rotation_from_vector([0.01, 0.02, -0.01]) @ base.rotations[-1]
+    R, _ = sh.evaluate(_flexbeam_shooting.POSE, np.zeros(3), r_t, C_t, True, True)
+    out = np.empty(6)
+    res = _flexbeam_shooting.tip_residual(sh.yend[-1], r_t, C_t, g.length, out)
+    # the same arithmetic on the same end state: equal to the last bit
+    assert np.array_equal(out, R)
+    assert res == np.max(np.abs(R))
+
+
+def test_warm_pose_from_another_flexbeam_is_only_a_start() -> None:
+    # a sweep over a stiffness hands over the neighbouring flexbeam's solution: its K is
+    # then not this beam's, the chord steps converge more slowly, the result is the same
+    stiffer = FlexbeamProperties.uniform(
+        1.0, 1e3, 1.1, 3.0, 0.55, precone=0.05, prelag=0.02, pitch=0.1
+    )
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D, tol=1e-14)
+    u, C = scaled_pose(base, 1e-3)
+    warm = solve_tip_pose(stiffer, u, C, guess=base, tol=1e-14)
+    cold = solve_tip_pose(stiffer, u, C, tol=1e-14)
+    assert_allclose(warm.tip_force, cold.tip_force, atol=1e-11)
+    assert_allclose(warm.tip_moment, cold.tip_moment, atol=1e-11)
+
+
+def test_warm_pose_in_tension_is_newton_from_the_neighbour(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # k l = 4.5: two shooting segments, where the neighbour's interior node does not fit
+    # the predicted loads; the solve is Newton from the neighbour's loads, as without K
+    base = solve_tip_loads(PROPS_3D, F_TENSION, M_TENSION, tol=1e-14)
+    u, C = scaled_pose(base, 1e-5)
+    count = count_integrations(monkeypatch)
+    warm = solve_tip_pose(PROPS_3D, u, C, guess=base, tol=1e-14)
+    assert count[1] == 0
+    newton = solve_tip_pose(PROPS_3D, u, C, guess=replace(base, stiffness=None), tol=1e-14)
+    assert np.array_equal(warm.tip_force, newton.tip_force)
+    assert warm.iterations == newton.iterations
+
+
+def test_pose_solution_arrays_are_frozen_copies() -> None:
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D)
+    first = solve_tip_pose(PROPS_3D, *scaled_pose(base, 1e-3), guess=base)
+    second = solve_tip_pose(PROPS_3D, *scaled_pose(base, 2e-3), guess=first)
+    for sol in (first, second):
+        for name in ("tip_force", "tip_moment", "positions", "rotations", "internal_moments"):
+            a = getattr(sol, name)
+            with pytest.raises(ValueError, match="read-only"):
+                a.flat[0] = 0.0
+            assert a.base is None or not a.base.flags.writeable
+    assert not np.shares_memory(first.positions, second.positions)
+    assert_allclose(first.positions[-1] - first.positions[0], first.tip_displacement
+                    + PROPS_3D.undeformed_tip, atol=1e-15)  # fmt: skip
 
 
 @pytest.mark.parametrize("b", [1.0, 2.0, 3.0], ids=["b=1", "b=2", "b=3"])

@@ -191,6 +191,8 @@ class Grid:
     length: float
     cm: float  #: l / min(EA l^2, EI, GJ) [1/(N m)], turns moments into rotations
     ei_bending: float  #: min(EI_flap, EI_lag) along the span [N m^2]
+    ea_nodes: Array  #: EA at the nodes [N], for the stretch check of every solution
+    tip0: Array  #: undeformed tip l C0 e1 relative to the root [m]
 
 
 @functools.lru_cache(maxsize=64)
@@ -217,11 +219,13 @@ def grid(props: FlexbeamProperties, steps: int) -> Grid:
     seg = np.clip(np.searchsorted(st_a, mid) - 1, 0, len(st_a) - 2).astype(np.int64)
     tab_a = np.array(tab)
     stiff_min = min(float(tab_a[:, 1:].min()), float(tab_a[:, 0].min()) * length**2)
-    for a in (nodes, seg, st_a, tab_a):
-        a.setflags(write=False)
+    ea_nodes = np.interp(nodes, st_a, tab_a[:, 0])
     C0 = props.C_hub_root
-    C0.setflags(write=False)
-    return Grid(nodes, seg, st_a, tab_a, C0, length, length / stiff_min, float(tab_a[:, 2:].min()))
+    tip0 = length * C0[:, 0]
+    for a in (nodes, seg, st_a, tab_a, ea_nodes, C0, tip0):
+        a.setflags(write=False)
+    cm, ei_bending = length / stiff_min, float(tab_a[:, 2:].min())
+    return Grid(nodes, seg, st_a, tab_a, C0, length, cm, ei_bending, ea_nodes, tip0)
 
 
 #: Shooting segments per unit of ``k l = l sqrt(|F| / EI_min)``: Newton's basin for one
@@ -244,8 +248,37 @@ def split(n: int, count: int) -> NDArray[np.int64]:
     return sn
 
 
+#: Scaled residual of a start predicted from a neighbour, over the square of the scaled
+#: pose change it was predicted across (measured 0.1 to 100 for the presets' flexbeams at
+#: pose changes of 1e-9 to 5e-3), plus the neighbour's own residual: the start's expected
+#: residual; where it meets the tolerance the first evaluation carries the sensitivities.
+PREDICTOR_ERROR = 100.0
+#: A chord step must reduce the residual at least by this factor, else Newton takes over
+#: (a chord step costs a quarter of a Newton step).
+CHORD_CONTRACTION = 0.1
+
+
+@functools.lru_cache(maxsize=64)
+def _pose_rhs(S: int, length: float) -> Array:
+    """Return ``-dR/d(u_t, phi_t)`` (9 S - 3, 6) of the scaled ``POSE`` system (at ``R = I``)."""
+    n, row = 9 * S - 3, 9 * (S - 1)
+    B = np.zeros((n, 6))
+    B[row : row + 3, 0:3] = np.eye(3) / length
+    B[row + 3 : row + 6, 3:6] = np.eye(3)
+    B.setflags(write=False)
+    return B
+
+
+#: The stiffness returned with a failed solve.
+_NAN_STIFFNESS = np.full((6, 6), np.nan)
+_NAN_STIFFNESS.setflags(write=False)
+
+
 def cross(a: Array, b: Array) -> Array:
     """Return ``a x b`` along the last axis (``np.cross`` costs ~20 us a call)."""
+    if a.ndim == 1 and b.ndim == 1:
+        (a0, a1, a2), (b0, b1, b2) = a.tolist(), b.tolist()
+        return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
     return np.stack(
         (
             a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
@@ -257,6 +290,13 @@ def cross(a: Array, b: Array) -> Array:
 
 
 def readonly(a: ArrayLike) -> Array:
+    """Return ``a`` as a read-only float array, copied unless its memory is already frozen."""
+    if isinstance(a, np.ndarray) and a.dtype == np.float64 and not a.flags.writeable:
+        base = a.base  # a view of a read-only owner (a solution's own table) is kept
+        if base is None or (
+            isinstance(base, np.ndarray) and base.base is None and not base.flags.writeable
+        ):
+            return a
     out = np.array(a, dtype=float)
     out.setflags(write=False)
     return out
@@ -305,6 +345,18 @@ class FlexbeamSolution:
         object.__setattr__(self, "residual", float(self.residual))
         object.__setattr__(self, "steps", int(self.steps))
 
+    @classmethod
+    def _frozen(cls, **fields: Any) -> FlexbeamSolution:
+        """Return a solution from every field, arrays already read-only and its own.
+
+        For the solvers' results, built from frozen copies: ``__post_init__`` would
+        copy each array again.
+        """
+        sol = object.__new__(cls)
+        for name, value in fields.items():
+            object.__setattr__(sol, name, value)
+        return sol
+
     @property
     def root_internal_moment(self) -> Array:
         """``M_R = M + r_tip x F``, internal moment at the root about the root (3,) [N m]."""
@@ -329,7 +381,7 @@ class FlexbeamSolution:
 def vec3(name: str, value: ArrayLike, unit: str) -> Array:
     """Return ``value`` as a finite float (3,) array or raise ``ValueError`` naming it."""
     v = np.asarray(value, dtype=float)
-    if v.shape != (3,) or not np.all(np.isfinite(v)):
+    if v.shape != (3,) or not np.isfinite(v).all():
         raise ValueError(f"{name} = {value!r} {unit}: expected 3 finite hub components")
     return v
 
@@ -361,26 +413,30 @@ class Shooting:
         self.yend = np.empty((S, _k.N_STATE))
         self.Yend = np.zeros((S, _s.N_DIR, _k.N_STATE))
 
-    def start(self, F: Array, M: Array, guess: FlexbeamSolution | None) -> None:
-        """Set the unknowns from a guessed shape, moments by transferring ``(F, M)``."""
-        g, nodes = self.g, self.g.nodes[self.sn[:-1]]
-        if guess is not None and guess.stations.size == g.nodes.size:
-            r = guess.positions[self.sn[:-1]]
-            C = guess.rotations[self.sn[:-1]]
-            r_tip = guess.positions[-1]
-        else:  # the undeformed beam
-            r = nodes[:, None] * g.C0[:, 0]
-            C = np.broadcast_to(g.C0, (self.S, 3, 3))
-            r_tip = g.length * g.C0[:, 0]
-            if guess is not None:
-                r_tip = guess.positions[-1]
-        self.Rs[:] = r
+    def start(
+        self, F: Array, M: Array, guess: FlexbeamSolution | None, r_tip: Array | None = None
+    ) -> None:
+        """Set the unknowns from a guessed shape, moments by transferring ``(F, M)``.
+
+        ``(F, M)`` act at ``r_tip`` [m] (default the guess's tip, else the undeformed
+        tip).
+        """
+        g = self.g
         self.Rs[0] = 0.0
-        self.Cs[:] = C
         self.Cs[0] = g.C0
+        if self.S > 1:  # the interior shooting nodes
+            k = self.sn[1:-1]
+            if guess is not None and guess.stations.size == g.nodes.size:
+                self.Rs[1:] = guess.positions[k]
+                self.Cs[1:] = guess.rotations[k]
+            else:  # the undeformed beam
+                self.Rs[1:] = g.nodes[k, None] * g.C0[:, 0]
+                self.Cs[1:] = g.C0
+        if r_tip is None:
+            r_tip = g.tip0 if guess is None else guess.positions[-1]
         self.F[:] = F
         # [H79] step 3 at every segment node: m_k = M + (r_tip - r_k) x F
-        self.Ms[:] = M + cross(r_tip - self.Rs, F)
+        self.Ms[:] = M + (cross(r_tip, F) if self.S == 1 else cross(r_tip - self.Rs, F))
 
     def copy_from(self, other: Shooting) -> None:
         self.Rs[:], self.Cs[:], self.Ms[:], self.F[:] = other.Rs, other.Cs, other.Ms, other.F
@@ -407,34 +463,47 @@ class Shooting:
         _s.apply_step(dx, self.S, mode, self.Rs, self.Cs, self.Ms, self.F, self.g.length, self.g.cm)
 
     def newton(
-        self, mode: int, M_tip: Array, r_t: Array, C_t: Array, tol: float, max_iter: int
+        self,
+        mode: int,
+        M_tip: Array,
+        r_t: Array,
+        C_t: Array,
+        tol: float,
+        max_iter: int,
+        norm0: float = np.inf,
     ) -> tuple[int, float, int, Array]:
         """Solve the shooting equations by Newton from the current unknowns.
 
         Returns ``(iterations, residual, status, K)``, ``K`` the exact tip stiffness
-        (NaN unless converged).
+        (NaN unless converged); ``norm0`` as :meth:`damped_newton`.
         """
 
         def evaluate() -> tuple[Array, Array]:
             return self.evaluate(mode, M_tip, r_t, C_t, True, mode == _s.POSE)
 
-        iters, res, status = self.damped_newton(evaluate, mode, tol, max_iter)
+        iters, res, status = self.damped_newton(evaluate, mode, tol, max_iter, norm0)
         if status == _s.CONVERGED:
             return iters, res, status, self.stiffness(mode)
         return iters, res, status, np.full((6, 6), np.nan)
 
     def damped_newton(
-        self, evaluate: Callable[[], tuple[Array, Array]], mode: int, tol: float, max_iter: int
+        self,
+        evaluate: Callable[[], tuple[Array, Array]],
+        mode: int,
+        tol: float,
+        max_iter: int,
+        norm0: float = np.inf,
     ) -> tuple[int, float, int]:
         """Run Newton on ``evaluate() -> (scaled residual, Jacobian)`` of these unknowns.
 
         A step that increases the residual 2-norm is halved (at most 10 times in a
-        row); a singular Jacobian or a non-finite residual ends the iteration.
-        Returns ``(iterations, residual, status)``.
+        row); a singular Jacobian or a non-finite residual ends the iteration, and so
+        does a start whose squared residual norm is not below ``norm0`` (the start was
+        a step from a state with that norm). Returns ``(iterations, residual, status)``.
         """
-        saved = Shooting(self.g, self.sn)
+        saved = (self.Rs.copy(), self.Cs.copy(), self.Ms.copy(), self.F.copy())
         step: Array = np.zeros(0)
-        norm_old, halvings, iters = np.inf, 0, 0
+        norm_old, halvings, iters = norm0, 0, 0
         while True:
             R, J = evaluate()
             with np.errstate(over="ignore", invalid="ignore"):  # a diverged iterate
@@ -444,22 +513,97 @@ class Shooting:
                 return iters, res, _s.CONVERGED
             if iters >= max_iter:
                 return iters, res, _s.MAX_ITER
-            iters += 1
             if not norm < norm_old:  # the step made things worse: backtrack along it
+                if step.size == 0:  # no step of ours to backtrack: a bad start
+                    return iters, res, _s.DIVERGED
+                iters += 1
                 halvings += 1
                 if halvings > 10:
                     return iters, res, _s.DIVERGED
                 step *= 0.5
-                self.copy_from(saved)
+                self.Rs[:], self.Cs[:], self.Ms[:], self.F[:] = saved
                 self.step(step, mode)
                 continue
+            iters += 1
             halvings, norm_old = 0, norm
             try:
                 step = np.asarray(np.linalg.solve(J, -R), dtype=float)
             except np.linalg.LinAlgError:  # a singular Jacobian (a bifurcation point)
                 return iters, res, _s.DIVERGED
-            saved.copy_from(self)
+            for a, b in zip(saved, (self.Rs, self.Cs, self.Ms, self.F), strict=True):
+                a[:] = b
             self.step(step, mode)
+
+    def chord(
+        self,
+        inverse_jacobian: Array,
+        r_t: Array,
+        C_t: Array,
+        tol: float,
+        max_iter: int,
+        delta: float,
+        norm0: float,
+        expected: float,
+    ) -> tuple[int, float, int, Array]:
+        r"""Solve the one-segment ``POSE`` system by chord steps from a predicted start.
+
+        The start is a Newton step of size ``delta`` (the scaled pose change [-]) from
+        a converged neighbour: ``inverse_jacobian`` (6, 6) is the neighbour's, the
+        squared norm of its scaled residual at the new pose is ``norm0`` and the
+        residual expected at the start is ``expected`` [-]. The chord steps use that
+        Jacobian, so the state is integrated without sensitivities (a quarter of the
+        cost); the residual contracts linearly, at first by about ``res / delta`` (the
+        Jacobian is off by ``O(delta)``), then at the slowest rate observed. When the
+        residual is predicted to meet ``tol``, the sensitivities are integrated too; from such an
+        evaluation on the steps are exact Newton steps, and the converged state's give
+        ``K``; so are they after a chord step that reduced the residual by less than
+        :data:`CHORD_CONTRACTION`. A step that does not reduce the residual norm, or a
+        start no better than the neighbour, ends the iteration (the caller then runs
+        :meth:`newton`). Returns as :meth:`newton`.
+        """
+        g, (A, b, c) = self.g, TABLEAU
+        R = np.empty(6)
+        full = expected <= tol
+        iters, res_old, norm_old, rate = 0, np.inf, norm0, 0.0
+
+        def integrate(sensitivities: bool) -> None:
+            _s.integrate_segments(
+                g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, self.Rs, self.Cs, self.Ms,
+                self.F, sensitivities, sensitivities, self.ys, self.yend, self.Yend,
+            )  # fmt: skip
+
+        while True:
+            integrate(full)
+            res = _s.tip_residual(self.yend[-1], r_t, C_t, g.length, R)
+            if res <= tol:
+                if not full:  # the same state again, with its sensitivities for K
+                    integrate(True)
+                return iters, res, _s.CONVERGED, self.stiffness(_s.POSE)
+            norm = float(R @ R) if res < np.inf else np.inf
+            if iters >= max_iter:
+                return iters, res, _s.MAX_ITER, _NAN_STIFFNESS
+            if not norm < norm_old:
+                return iters, res, _s.DIVERGED, _NAN_STIFFNESS
+            if not (full or res < CHORD_CONTRACTION * res_old):
+                full = True  # the chord stalls: Newton from here, with this state's Jacobian
+                integrate(True)
+            iters += 1
+            if full:
+                n = R.size
+                Rf, J = np.empty(n), np.empty((n, n))
+                _s.assemble(
+                    self.sn, self.Rs, self.Cs, self.Ms, self.yend, self.Yend, _s.POSE,
+                    NO_POSE[0], r_t, C_t, g.length, g.cm, Rf, J,
+                )  # fmt: skip
+                try:
+                    inverse_jacobian = np.asarray(np.linalg.inv(J), dtype=float)
+                except np.linalg.LinAlgError:
+                    return iters, res, _s.DIVERGED, _NAN_STIFFNESS
+            # the contraction is linear but uneven: predict with the slowest seen so far
+            rate = max(rate, res / res_old if res_old < np.inf else res / max(delta, res))
+            full = full or rate * res <= tol
+            res_old, norm_old = res, norm
+            self.step(-(inverse_jacobian @ R), _s.POSE)
 
     def stiffness(self, mode: int) -> Array:
         r"""Return the exact tip stiffness ``K = d(F, M)/d(u, phi)`` at a converged state.
@@ -484,55 +628,55 @@ class Shooting:
             self.sn, self.Rs, self.Cs, self.Ms, self.yend, self.Yend, _s.POSE, tip[12:15],
             tip[0:3].copy(), tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, J,
         )  # fmt: skip
-        row = 9 * (S - 1)
-        B = np.zeros((n, 6))
-        B[row : row + 3, 0:3] = np.eye(3) / g.length  # scaled -dR/du_t
-        B[row + 3 : row + 6, 3:6] = np.eye(3)  # scaled -dR/dphi_t, at R = I
-        X = np.linalg.solve(J, B)
+        X = np.asarray(np.linalg.solve(J, _pose_rhs(S, g.length)), dtype=float)
         K = np.empty((6, 6))
-        force_unit = 1.0 / (g.cm * g.length)
-        K[0:3] = X[n - 3 :] * force_unit
-        # dM = dm_end through the last segment's rotation, moment and force unknowns
-        Y = self.Yend[-1][:, 12:15]  # (9 directions, 3)
-        base = 0 if S == 1 else 3 + 9 * (S - 2)
-        dM = Y[6:9].T @ X[n - 3 :] * force_unit
-        if S == 1:
-            dM += Y[3:6].T @ X[0:3] / g.cm
-        else:
-            dM += Y[0:3].T @ X[base + 3 : base + 6] + Y[3:6].T @ X[base + 6 : base + 9] / g.cm
-        K[3:6] = dM
+        # dF from the force unknowns; dM = dm_end through the last segment's rotation,
+        # moment and force unknowns
+        _s.stiffness_rows(X, self.Yend[-1], S, g.length, g.cm, K)
         return K
 
     def solution(
-        self, M_tip: Array, K: Array, iters: int, res: float, steps: int, where: str
+        self,
+        M_tip: Array,
+        K: Array,
+        iters: int,
+        res: float,
+        steps: int,
+        where: str | Callable[[], str],
     ) -> FlexbeamSolution:
-        """Return the solution; raise if the stretch ``1 + N/EA`` is not positive."""
-        g, ys, F = self.g, self.ys, self.F.copy()
-        EA = np.interp(g.nodes, g.st, g.tab[:, 0])
-        stretch = 1.0 + (ys[:, (3, 6, 9)] @ F) / EA
+        """Return the solution; raise if the stretch ``1 + N/EA`` is not positive.
+
+        ``where`` (or its value, built only for the message) names the case.
+        """
+        g = self.g
+        F, ys = self.F.copy(), self.ys.copy()  # the shape fields are views of ys
+        stretch = 1.0 + (ys[:, 3:12:3] @ F) / g.ea_nodes  # the tangent C e1 . F / EA
         if not np.min(stretch) > 0.0:
             raise ConvergenceError(
-                f"flexbeam equilibrium converged in {iters} iterations at {where} (residual "
-                f"{res:.1e}) to a state with axial stretch 1 + N/EA = {np.min(stretch):.3g} "
-                "<= 0: compression beyond EA, no physical equilibrium"
+                f"flexbeam equilibrium converged in {iters} iterations at "
+                f"{where if isinstance(where, str) else where()} (residual {res:.1e}) to a "
+                f"state with axial stretch 1 + N/EA = {np.min(stretch):.3g} <= 0: "
+                "compression beyond EA, no physical equilibrium"
             )
-        tip = self.yend[-1]
-        return FlexbeamSolution(
-            tip_force=F,
-            tip_moment=M_tip,
-            tip_displacement=tip[0:3] - g.length * g.C0[:, 0],
-            tip_rotation=tip[3:12].reshape(3, 3) @ g.C0.T,
-            root_force=-F,
-            root_moment=-self.Ms[0],
-            stations=g.nodes,
-            positions=ys[:, 0:3],
-            rotations=ys[:, 3:12].reshape(-1, 3, 3),
-            internal_moments=ys[:, 12:15],
-            iterations=iters,
-            residual=res,
-            steps=steps,
-            stiffness=K,
-        )
+        tip = ys[-1]
+        fields = {
+            "tip_force": F,
+            "tip_moment": np.array(M_tip, dtype=float),
+            "tip_displacement": tip[0:3] - g.tip0,
+            "tip_rotation": tip[3:12].reshape(3, 3) @ g.C0.T,
+            "root_force": -F,
+            "root_moment": -self.Ms[0],
+            "positions": ys[:, 0:3],
+            "rotations": ys[:, 3:12].reshape(-1, 3, 3),
+            "internal_moments": ys[:, 12:15],
+            "stiffness": np.array(K, dtype=float),
+        }
+        for a in (ys, *fields.values()):
+            a.setflags(write=False)
+        return FlexbeamSolution._frozen(
+            stations=g.nodes, iterations=int(iters), residual=float(res), steps=int(steps),
+            **fields,
+        )  # fmt: skip
 
 
 #: Continuation increments: first fraction, smallest fraction before giving up.

@@ -12,9 +12,11 @@ theorem. ``S = 1`` is plain shooting from the root ([H79] "Flexbeam Equilibrium
 Deflections"); more segments keep Newton's basin wide when tension makes the problem
 stiff (modes ``exp(+-k s)``, ``k = sqrt(T/EI)``).
 
-The Newton loop that drives these is :meth:`bearingless._flexbeam_model.Shooting.newton`,
-a few numpy calls per iteration: three small compiled entries compile in seconds, where
-one compiled Newton loop inlining them all took half a minute.
+The Newton loop that drives these is :meth:`bearingless._flexbeam_model.Shooting.newton`
+(and its chord variant :meth:`~bearingless._flexbeam_model.Shooting.chord`, with
+:func:`neighbour_start`, :func:`tip_residual` and :func:`stiffness_rows`), a few numpy
+calls per iteration: small compiled entries compile in seconds, where one compiled
+Newton loop inlining them all took half a minute.
 
 ``cm = l / EI_min`` [1/(N m)] turns moments into rotations for the scaled residuals.
 """
@@ -45,6 +47,9 @@ __all__ = [
     "apply_step",
     "assemble",
     "integrate_segments",
+    "neighbour_start",
+    "stiffness_rows",
+    "tip_residual",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -241,6 +246,126 @@ def assemble(
         Rv[p] *= scale[p]
         for q in range(n):
             J[p, q] *= scale[p] * units[q]
+
+
+@jit
+def tip_residual(
+    y_end: FloatArray, r_t: FloatArray, C_t: FloatArray, length: float, Rv: FloatArray
+) -> float:
+    """Write the scaled tip rows of the ``POSE`` residual and return their largest magnitude.
+
+    ``Rv = ((r_end - r_t) / l, log(C_end C_t^T))`` from the end state ``y_end`` (15,) of
+    the last segment: the same numbers as the tip rows of :func:`assemble`, without its
+    Jacobian (which needs the sensitivities). Non-finite if the state is.
+    """
+    Ce = np.empty((3, 3))
+    for p in range(3):
+        for q in range(3):
+            Ce[p, q] = y_end[3 + 3 * p + q]
+    rho = np.empty(3)
+    log_so3(Ce @ C_t.T, rho)
+    scale = 1.0 / length
+    res, total = 0.0, 0.0
+    for q in range(3):
+        Rv[q] = (y_end[q] - r_t[q]) * scale
+        Rv[3 + q] = rho[q]
+        res = max(res, abs(Rv[q]), abs(rho[q]))
+        total += abs(Rv[q]) + abs(rho[q])
+    return res if np.isfinite(total) else np.inf
+
+
+@jit
+def neighbour_start(
+    K: FloatArray,
+    F_g: FloatArray,
+    M_g: FloatArray,
+    r_g: FloatArray,
+    C_g: FloatArray,
+    dr: FloatArray,
+    C_new: FloatArray,
+    length: float,
+    cm: float,
+    loads: FloatArray,
+    jac_inv: FloatArray,
+) -> tuple[float, float]:
+    r"""Predict the loads at a new pose from a neighbouring solution and its stiffness.
+
+    ``K`` (6, 6), ``F_g, M_g`` and ``r_g`` [N, N m, m] are the neighbour's stiffness, tip
+    loads and tip position; ``C_g`` and ``C_new`` (3, 3) its and the new elastic tip
+    rotation, ``dr`` [m] the tip displacement change. Writes ``loads = (F_g, M_g) + K
+    (dr, phi)``, ``phi = log(C_new C_g^T)``, and the neighbour's inverse Jacobian of the
+    one-segment ``POSE`` system in the scaled units of :func:`assemble` into
+    ``jac_inv`` (6, 6): along the equilibria ``dF = K_F (du, dphi)``, ``dM = K_M (du,
+    dphi)`` and ``dM_R = dM + du x F + r_tip x dF``. Returns the largest scaled pose
+    change ``delta = max(|dr| / l, |phi|)`` and the squared norm of the scaled pose
+    change (the neighbour's residual at the new pose) [-].
+    """
+    e = np.empty(6)
+    rho = np.empty(3)
+    log_so3(C_new @ C_g.T, rho)
+    delta, norm = 0.0, 0.0
+    for q in range(3):
+        e[q], e[3 + q] = dr[q], rho[q]
+        delta = max(delta, abs(dr[q]) / length, abs(rho[q]))
+        norm += (dr[q] / length) ** 2 + rho[q] ** 2
+    for p in range(6):
+        acc = 0.0
+        for q in range(6):
+            acc += K[p, q] * e[q]
+        loads[p] = (F_g[p] if p < 3 else M_g[p - 3]) + acc
+    # rows: (dM_R, dF) [N m, N] per (du, dphi) [m, rad], then scaled
+    for q in range(6):
+        k0, k1, k2 = K[0, q], K[1, q], K[2, q]
+        jac_inv[0, q] = K[3, q] + r_g[1] * k2 - r_g[2] * k1
+        jac_inv[1, q] = K[4, q] + r_g[2] * k0 - r_g[0] * k2
+        jac_inv[2, q] = K[5, q] + r_g[0] * k1 - r_g[1] * k0
+        jac_inv[3, q], jac_inv[4, q], jac_inv[5, q] = k0, k1, k2
+    # du x F = -[F]x du
+    jac_inv[0, 1] += F_g[2]
+    jac_inv[0, 2] -= F_g[1]
+    jac_inv[1, 0] -= F_g[2]
+    jac_inv[1, 2] += F_g[0]
+    jac_inv[2, 0] += F_g[1]
+    jac_inv[2, 1] -= F_g[0]
+    for p in range(6):
+        row = cm if p < 3 else cm * length
+        for q in range(6):
+            jac_inv[p, q] *= row * (length if q < 3 else 1.0)
+    return delta, norm if np.isfinite(norm) else np.inf
+
+
+@jit
+def stiffness_rows(
+    X: FloatArray, Y_last: FloatArray, S: int, length: float, cm: float, K: FloatArray
+) -> None:
+    """Write the tip stiffness ``K`` (6, 6) from the scaled unknowns' tangent ``X`` (n, 6).
+
+    ``X = dx/d(u_t, phi_t)`` of the ``POSE`` system; ``dF`` is its force part and
+    ``dM = dm_end`` follows from the last segment's sensitivities ``Y_last`` (9, 15) to
+    its start rotation, start moment and ``F``.
+    """
+    n = X.shape[0]
+    force_unit = 1.0 / (cm * length)
+    base = 0 if S == 1 else 3 + 9 * (S - 2)
+    for q in range(6):
+        for p in range(3):
+            K[p, q] = X[n - 3 + p, q] * force_unit
+            dm = 0.0
+            for j in range(3):
+                dm += Y_last[6 + j, 12 + p] * X[n - 3 + j, q]
+            dm *= force_unit
+            if S == 1:
+                acc = 0.0
+                for j in range(3):
+                    acc += Y_last[3 + j, 12 + p] * X[j, q]
+                dm += acc / cm
+            else:
+                acc, acm = 0.0, 0.0
+                for j in range(3):
+                    acc += Y_last[j, 12 + p] * X[base + 3 + j, q]
+                    acm += Y_last[3 + j, 12 + p] * X[base + 6 + j, q]
+                dm += acc + acm / cm
+            K[3 + p, q] = dm
 
 
 @jit

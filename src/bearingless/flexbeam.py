@@ -32,7 +32,10 @@ large tension (``l sqrt(|F|/EI) > 2.5``) single shooting loses Newton's basin to
 growing modes ``exp(k s)``, so the beam is cut into segments whose start states join
 the unknowns (multiple shooting; the discrete solution is the same). The tangent
 follows from the Jacobian by the implicit function theorem, exact for the discrete
-equations. Kernels: :mod:`bearingless._flexbeam_kernel` (integration) and
+equations. A pose solve from a neighbouring solution starts from the Newton step off
+it, taken with its exact stiffness, and iterates with that Jacobian (chord steps),
+integrating the sensitivities only for the converged state's tangent. Kernels:
+:mod:`bearingless._flexbeam_kernel` (integration) and
 :mod:`bearingless._flexbeam_shooting` (residuals, Jacobians); the paper's own scheme is
 :mod:`bearingless.flexbeam_paper`. Timings: ``docs/performance.md``.
 """
@@ -51,11 +54,13 @@ from numpy.typing import ArrayLike
 from . import _flexbeam_shooting as _s
 from ._flexbeam_model import (
     NO_POSE,
+    PREDICTOR_ERROR,
     TABLEAU,
     Array,
     FlexbeamProperties,
     FlexbeamSection,
     FlexbeamSolution,
+    Grid,
     Shooting,
     check_guess,
     continuation,
@@ -150,12 +155,15 @@ def solve_tip_loads(
     g = grid(props, steps)
     F = vec3("force", force, "N")
     M = vec3("moment", moment, "N m")
-    where = f"F = {fmt(F)} N, M = {fmt(M)} N m"
+
+    def where() -> str:  # for messages only
+        return f"F = {fmt(F)} N, M = {fmt(M)} N m"
+
     sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
     sh.start(F, M, guess)
     iters, res, status, K = sh.newton(_s.LOADS, M, *NO_POSE, tol, max_iter)
     if status != _s.CONVERGED:
-        logger.info("flexbeam: Newton failed at %s (residual %.1e); continuing", where, res)
+        logger.info("flexbeam: Newton failed at %s (residual %.1e); continuing", where(), res)
         F0 = guess.tip_force if guess is not None else np.zeros(3)
         M0 = guess.tip_moment if guess is not None else np.zeros(3)
         kept = Shooting(g, sh.sn)
@@ -181,12 +189,13 @@ def solve_tip_loads(
         iters += more
         if not ok:
             raise ConvergenceError(
-                f"flexbeam equilibrium did not converge in {iters} iterations at {where} "
+                f"flexbeam equilibrium did not converge in {iters} iterations at {where()} "
                 f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, "
                 f"load continuation reached {lam:.3g} of the load)"
             )
         K = stiff[0]  # of the last increment, at the full load
-    logger.debug("flexbeam: %s: %d iterations, residual %.1e", where, iters, res)
+    if logger.isEnabledFor(logging.DEBUG):
+        logger.debug("flexbeam: %s: %d iterations, residual %.1e", where(), iters, res)
     return sh.solution(M, K, iters, res, steps, where)
 
 
@@ -242,7 +251,11 @@ def solve_tip_pose(
     deflections of [H79] Eq. (3), in rotation-vector form. Displacement control is not
     unique: a pose can be held by several bent shapes, and ``C`` does not say how many
     turns the beam took to reach it. With ``guess`` Newton starts from that shape (the
-    branch it is on); without one, a small pose (``|u|/l, |phi| <= 0.2``) starts from the
+    branch it is on): for a single shooting segment from the Newton step off it,
+    :math:`(F, M) = (F_g, M_g) + K_g\,(u - u_g,\ \log(C C_g^T))`, then chord steps with
+    its Jacobian that integrate the state alone, and the sensitivities only for the
+    converged state's ``K`` (one such integration for a pose change of one outer
+    Newton step); without one, a small pose (``|u|/l, |phi| <= 0.2``) starts from the
     linear predictor, a larger one is reached by a walk on the tip loads from the
     unloaded beam, each step a dead-load equilibrium, which selects the branch connected
     to it (docs/theory.md).
@@ -251,29 +264,42 @@ def solve_tip_pose(
     g = grid(props, steps)
     u = vec3("displacement", displacement, "m")
     C = np.asarray(rotation, dtype=float)
-    if C.shape != (3, 3) or not np.allclose(C.T @ C, np.eye(3), atol=1e-9):
+    if C.shape != (3, 3) or not (np.abs(C.T @ C - _EYE3) <= _ORTHONORMAL).all():
         raise ValueError(f"rotation = {rotation!r}: expected a (3, 3) rotation matrix")
-    where = f"tip pose u = {fmt(u)} m, phi = {fmt(log_rotation(C))} rad"
-    r_t, C_t = g.length * g.C0[:, 0] + u, C @ g.C0
+
+    def where() -> str:  # for messages only
+        return f"tip pose u = {fmt(u)} m, phi = {fmt(log_rotation(C))} rad"
+
+    r_t, C_t = g.tip0 + u, C @ g.C0
     iters = 0
 
-    def pose_newton(F: Array, M: Array, start: FlexbeamSolution | None) -> FlexbeamSolution | None:
+    def converged(sh: Shooting, found: tuple[int, float, int, Array]) -> FlexbeamSolution | None:
         nonlocal iters
-        sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
-        sh.start(F, M, start)
-        more, res, status, K = sh.newton(_s.POSE, M, r_t, C_t, tol, max_iter)
+        more, res, status, K = found
         iters += more
         if status != _s.CONVERGED:
             return None
         return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)
 
-    size = max(float(np.max(np.abs(u))) / g.length, float(np.max(np.abs(log_rotation(C)))))
-    if guess is not None or size <= _DIRECT_POSE:
-        F, M = (guess.tip_force, guess.tip_moment) if guess else _pose_predictor(props, steps, u, C)
-        sol = pose_newton(F, M, guess)
+    def pose_newton(F: Array, M: Array, start: FlexbeamSolution | None) -> FlexbeamSolution | None:
+        sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
+        sh.start(F, M, start)
+        return converged(sh, sh.newton(_s.POSE, M, r_t, C_t, tol, max_iter))
+
+    if guess is not None and guess.stiffness is not None:
+        sol = _from_neighbour(g, guess, u, C, r_t, C_t, tol, max_iter, converged)
         if sol is not None:
             return sol
-        logger.info("flexbeam: Newton failed at %s; walking on the tip loads", where)
+    if guess is not None:
+        sol = pose_newton(guess.tip_force, guess.tip_moment, guess)
+        if sol is not None:
+            return sol
+        logger.info("flexbeam: Newton failed at %s; walking on the tip loads", where())
+    elif max(float(np.max(np.abs(u))) / g.length, _max_angle(C)) <= _DIRECT_POSE:
+        sol = pose_newton(*_pose_predictor(props, steps, u, C), None)
+        if sol is not None:
+            return sol
+        logger.info("flexbeam: Newton failed at %s; walking on the tip loads", where())
     # Walk on the tip loads from the unloaded beam (or the guess): every iterate is a
     # dead-load equilibrium and each step, K (target - pose), is limited to a pose change
     # of _POSE_STEP, so the walk stays on the branch connected to the start (displacement
@@ -333,7 +359,7 @@ def solve_tip_pose(
     if res <= tol:
         return replace(walk, iterations=iters, residual=res)
     raise ConvergenceError(
-        f"flexbeam equilibrium did not converge in {iters} iterations at {where} "
+        f"flexbeam equilibrium did not converge in {iters} iterations at {where()} "
         f"(residual {res:.1e} > {tol:.1e}; max_iter = {max_iter} per Newton solve, also "
         "walking on the tip loads)"
     )
@@ -344,6 +370,59 @@ def solve_tip_pose(
 _DIRECT_POSE = 0.2
 #: Largest pose change per step of that walk [l, rad].
 _POSE_STEP = 0.2
+#: Accepted departure from orthonormality of a rotation, |C^T C - I| (as np.allclose).
+_EYE3 = np.eye(3)
+_ORTHONORMAL = 1e-9 + 1e-5 * _EYE3
+
+
+def _max_angle(C: Array) -> float:
+    """Return the largest component of the rotation vector of ``C`` [rad]."""
+    return float(np.max(np.abs(log_rotation(C))))
+
+
+def _from_neighbour(
+    g: Grid,
+    guess: FlexbeamSolution,
+    u: Array,
+    C: Array,
+    r_t: Array,
+    C_t: Array,
+    tol: float,
+    max_iter: int,
+    converged: Callable[[Shooting, tuple[int, float, int, Array]], FlexbeamSolution | None],
+) -> FlexbeamSolution | None:
+    r"""Solve a pose from a neighbouring solution and its exact tip stiffness, or None.
+
+    The start is the Newton step from the neighbour: its loads moved along its tangent,
+    :math:`(F, M) = (F_g, M_g) + K_g\,(u - u_g,\ \log(C C_g^T))` (the pose change as
+    displacement and hub-frame rotation vector, as ``K`` is defined), transferred to the
+    target tip; then chord steps with the neighbour's Jacobian (:meth:`Shooting.chord`),
+    or Newton if they stall, which must improve on the neighbour's residual at the new
+    pose. Single shooting only: with interior shooting nodes (tension) the neighbour's
+    shape there does not match the predicted loads (its moments are off by about ``(k
+    l)^2`` times the pose change), a worse start than the neighbour itself, so None.
+    ``converged`` turns a result into the solution (None unless converged).
+    """
+    assert guess.stiffness is not None
+    loads, jac_inv = np.empty(6), np.empty((6, 6))
+    delta, norm0 = _s.neighbour_start(
+        guess.stiffness, guess.tip_force, guess.tip_moment, guess.positions[-1],
+        guess.tip_rotation, u - guess.tip_displacement, C, g.length, g.cm, loads, jac_inv,
+    )  # fmt: skip
+    if not (norm0 < np.inf and np.isfinite(loads).all()):
+        return None
+    F, M = loads[0:3], loads[3:6]
+    sn = segment_nodes(g, float(np.sqrt(F @ F)))
+    if sn.size > 2:
+        return None
+    sh = Shooting(g, sn)
+    sh.start(F, M, guess, r_t)
+    expected = PREDICTOR_ERROR * delta * delta + guess.residual
+    sol = converged(sh, sh.chord(jac_inv, r_t, C_t, tol, max_iter, delta, norm0, expected))
+    if sol is not None:
+        return sol
+    sh.start(F, M, guess, r_t)
+    return converged(sh, sh.newton(_s.POSE, M, r_t, C_t, tol, max_iter, norm0))
 
 
 def _pose_predictor(
