@@ -119,42 +119,42 @@ def warm_pose() -> None:
 
 
 def steps_for_presets() -> None:
-    """Print the error of 8, 16 and 32 steps at each preset's equilibrium pose.
+    """Print the error of 8, 16 and 32 steps at each preset's equilibrium.
 
-    The pose solve of the blade equilibrium (its tolerance) against 512 steps: the tip
-    loads relative to ``|F|`` and ``|M|``, the stiffness per entry scaled by
-    ``sqrt(K_ii K_jj)``; and the cost of a warm solve at a neighbouring pose (``u``
-    times ``1 + 1e-5``) with that many steps.
+    Under the tip loads of the preset's blade equilibrium, against 512 steps (tol 1e-14):
+    the tip displacement relative to ``|u|``, the tip rotation [rad], the stiffness per
+    entry scaled by ``sqrt(K_ii K_jj)``; and the cost of the equilibrium's call with
+    that many steps, a pose solve from a neighbour (``u`` times ``1 + 1e-5``, its
+    flexbeam tolerance).
     """
     from bearingless.config import load_config
     from bearingless.equilibrium import RotorModel, solve_equilibrium
 
-    print("steps: errors at the presets' equilibrium poses against 512 steps (pose solve)")
-    print(
-        f"  {'preset':<22} {'steps':>5} {'F error':>9} {'M error':>9} {'K error':>9} {'ms warm':>7}"
-    )
+    print("steps: errors at the presets' equilibrium loads against 512 steps")
+    print(f"  {'preset':<12} {'steps':>5} {'u error':>9} {'phi [rad]':>9} {'K error':>9} "
+          f"{'ms warm pose':>12}")  # fmt: skip
     seen: set[bytes] = set()
     for name in ("nominal", "case-II", "case-III-L", "case-III-T", "case-IV-L", "case-IV-T"):
         rotor = RotorModel.from_config(load_config(name))
         eq = solve_equilibrium(rotor)
-        props, u, C = rotor.flexbeam, eq.flexbeam.tip_displacement, eq.flexbeam.tip_rotation
-        if (key := np.r_[u, C.ravel()].round(12).tobytes()) in seen:
+        props, F, M = rotor.flexbeam, eq.flexbeam.tip_force, eq.flexbeam.tip_moment
+        if (key := np.r_[F, M].round(6).tobytes()) in seen:
             continue
         seen.add(key)
-        tol = 0.1 * 1e-10 * float(np.linalg.norm(eq.flexbeam.tip_force)) / props.axial_stiffness
-        ref = solve_tip_pose(props, u, C, guess=eq.flexbeam, steps=512, tol=tol)
+        ref = solve_tip_loads(props, F, M, steps=512, tol=1e-14)
         K_ref = tip_stiffness(ref)
         d = np.sqrt(np.abs(np.diag(K_ref)))
+        tol = 0.1 * 1e-10 * float(np.linalg.norm(F)) / props.axial_stiffness
         for steps in (8, 16, 32):
-            sol = solve_tip_pose(props, u, C, guess=eq.flexbeam, steps=steps, tol=tol)
-            e_F = np.max(np.abs(sol.tip_force - ref.tip_force)) / np.linalg.norm(ref.tip_force)
-            e_M = np.max(np.abs(sol.tip_moment - ref.tip_moment)) / np.linalg.norm(ref.tip_moment)
+            sol = solve_tip_loads(props, F, M, steps=steps, tol=1e-14)
+            e_u = np.max(np.abs(sol.tip_displacement - ref.tip_displacement))
+            e_u /= np.linalg.norm(ref.tip_displacement)
+            e_phi = np.max(np.abs(vector_from_rotation(sol.tip_rotation @ ref.tip_rotation.T)))
             e_K = np.max(np.abs(tip_stiffness(sol) - K_ref) / np.outer(d, d))
-            near = functools.partial(
-                solve_tip_pose, props, u * (1.0 + 1e-5), C, guess=sol, steps=steps, tol=tol
-            )
+            u, C = sol.tip_displacement * (1.0 + 1e-5), sol.tip_rotation
+            near = functools.partial(solve_tip_pose, props, u, C, guess=sol, steps=steps, tol=tol)
             t = best_time(near)
-            print(f"  {name:<22} {steps:5d} {e_F:9.1e} {e_M:9.1e} {e_K:9.1e} {1e3 * t:7.3f}")
+            print(f"  {name:<12} {steps:5d} {e_u:9.1e} {e_phi:9.1e} {e_K:9.1e} {1e3 * t:12.3f}")
     print()
 
 
