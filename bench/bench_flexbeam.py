@@ -214,13 +214,17 @@ def paper_compiled(steps: int, eps: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def jit_times() -> str:
-    """Return the first-call times with an empty and with a filled numba cache."""
+    """Return the first-call times with an empty and with a filled numba cache.
+
+    The calls: one dead-load solve, one cold and one warm pose solve.
+    """
     code = (
         "import time; t = time.perf_counter(); import numpy as np; "
         "from bearingless.flexbeam import FlexbeamProperties, solve_tip_loads, solve_tip_pose; "
         "p = FlexbeamProperties.uniform(0.5, 2e8, 2e4, 4e5, 1.5e3); "
         "s = solve_tip_loads(p, [1.5e5, 0, 0], [0, -1e3, 1e3]); "
         "solve_tip_pose(p, s.tip_displacement, s.tip_rotation); "
+        "solve_tip_pose(p, s.tip_displacement * 1.001, s.tip_rotation, guess=s); "
         "print(f'{time.perf_counter() - t:.1f}')"
     )
     with tempfile.TemporaryDirectory() as cache:
