@@ -93,6 +93,10 @@ def per_point(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
     )
 
 
+#: Pause after a parallel run before the next timing [s] (see ``parallel``).
+_SETTLE_SECONDS = 0.5
+
+
 def _ratios(rows: list[tuple[float, float]], repeat: int) -> str:
     s, p = min(r[0] for r in rows), min(r[1] for r in rows)
     median = statistics.median(a / b for a, b in rows)
@@ -119,6 +123,9 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
         two = sweep(cfg, vary, jobs=2)
         t2 = time.perf_counter()
         b2, c2 = machine_busy(), own_cpu()  # the workers have exited: their time counts
+        # the OpenBLAS threads restarted when jobs=2 restores the BLAS limit spin for
+        # about 0.1 s each (0.19 s of CPU): let them go idle before the next timing
+        time.sleep(_SETTLE_SECONDS)
         rows.append((t1 - t0, t2 - t1))
         same = all(
             (p.modes is None and q.modes is None)

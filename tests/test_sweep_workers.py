@@ -206,6 +206,34 @@ def test_an_interrupted_sweep_ends_its_workers(
         sweep(load_config("nominal"), vary, jobs=2, chunk_size=5, progress=stop)
 
 
+def _blas_threads() -> list[int]:
+    from threadpoolctl import ThreadpoolController
+
+    return [
+        lib.num_threads for lib in ThreadpoolController().select(user_api="blas").lib_controllers
+    ]
+
+
+def _analyze_reporting_blas(cfg: Config, *, guess: Any = None) -> Any:
+    """``_fake_analyze`` that reports the most BLAS threads allowed as its iterations."""
+    result = _fake_analyze(cfg, guess=guess)
+    result.equilibrium.iterations = max(_blas_threads())
+    return result
+
+
+@linux
+def test_blas_is_single_threaded_in_every_process_and_restored_after(
+    monkeypatch: pytest.MonkeyPatch, fork: None, no_leftovers: None
+) -> None:
+    monkeypatch.setattr(bearingless.sweep, "analyze", _analyze_reporting_blas)
+    before = _blas_threads()
+    result = sweep(
+        load_config("nominal"), {"analysis.pitch": np.linspace(0.0, 0.3, 40)}, jobs=2, chunk_size=5
+    )
+    assert set(result.iterations.tolist()) == {1}
+    assert _blas_threads() == before
+
+
 @linux
 def test_consecutive_sweeps_fork_and_leave_nothing_behind(
     monkeypatch: pytest.MonkeyPatch, no_leftovers: None

@@ -50,16 +50,17 @@ True
 
 from __future__ import annotations
 
+import contextlib
 import math
 import numbers
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, fields
 from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from ._sweep_workers import _caller_runs as _caller_runs  # for bearingless.figures
 from ._sweep_workers import _Workers
@@ -309,17 +310,40 @@ class _Chunk:
         )
 
 
+@contextlib.contextmanager
+def _single_threaded_blas() -> Iterator[None]:
+    """Run every loaded BLAS library on one thread inside; leave it if it already is.
+
+    BLAS runs single-threaded wherever a chunk runs: the matrices of one point are
+    small (at most a few dozen rows), so BLAS threads only spin, and on a machine whose
+    cores are all taken by chunks they steal time from the other processes (measured
+    on a loaded two-core machine: a 400-point sweep with ``jobs=2`` took 5.9 s with the
+    default two BLAS threads per process, 3.6 s with one). The same setting everywhere
+    also keeps the serial and parallel results bitwise equal.
+
+    :func:`sweep` sets the limit once, before its workers are forked, so that the
+    chunks inherit it and this is a no-op in them. Setting it after a fork would
+    restart OpenBLAS's pools (which OpenBLAS shuts down at a fork), and their new
+    threads spin for a while: measured 35-55 ms on the first point of each process
+    (8 ms when limited before the fork), and about 0.05 s of a 0.75 s sweep with
+    ``jobs=2`` (400 hub-fixed points). Restoring the limit at the end of a sweep with
+    forked workers restarts the pools of this process: their threads then spin for
+    about 0.1 s each, after the sweep (0.19 s of CPU measured, numpy's and scipy's).
+    """
+    blas = ThreadpoolController().select(user_api="blas")
+    if all(lib.num_threads == 1 for lib in blas.lib_controllers):
+        yield
+        return
+    with blas.limit(limits=1):
+        yield
+
+
 def _run_chunk(chunk: _Chunk) -> list[PointResult]:
     """Analyse the points of one chunk in order, each warm-started from its parent.
 
-    BLAS runs single-threaded here, wherever the chunk runs: the matrices of one point
-    are small (at most a few dozen rows), so BLAS threads only spin, and on a machine
-    whose cores are all taken by chunks they steal time from the other processes
-    (measured on a loaded two-core machine: a 400-point sweep with ``jobs=2`` took
-    5.9 s with the default two BLAS threads per process, 3.6 s with one).
-    The same setting everywhere also keeps the serial and parallel results bitwise equal.
+    BLAS runs single-threaded (:func:`_single_threaded_blas`).
     """
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _single_threaded_blas():
         return _run_points(chunk)
 
 
@@ -429,7 +453,7 @@ class _Refinement:
 def _run_refinement(task: _Refinement) -> list[Modes] | None:
     """Analyse the intermediate points from cold starts (None: one of them failed)."""
     got: list[Modes] = []
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _single_threaded_blas():
         for settings in task.settings:
             try:
                 cfg = task.cfg
@@ -628,7 +652,8 @@ def sweep(
                 )
             )
 
-    with _Workers(jobs, client) as workers:
+    # BLAS limited here, before any worker is forked (see _single_threaded_blas)
+    with _single_threaded_blas(), _Workers(jobs, client) as workers:
         workers.run(_run_chunk, [_Chunk.of(plan, a, b) for a, b in todo], done)
         tracking = _track_rows(plan, points, workers)
     return _result(plan, points, tracking)
