@@ -31,9 +31,10 @@ Hence the fallback whenever Python knows of another thread: a Dask client, a not
 kernel, a GUI, tqdm's monitor thread all start one. Native threads that Python does not
 see: OpenBLAS's pools (numpy's and scipy's, one thread each besides the caller on two
 cores) are shut down by OpenBLAS's own ``pthread_atfork`` handler before the fork
-(measured: 3 threads before a fork, 1 after, in parent and child) and restarted when
-their size is next set (:func:`bearingless.sweep.sweep` limits BLAS to one thread
-before it forks, so that this happens only when it restores the limit at its end);
+(measured: 3 threads before a fork, 1 after, in parent and child) and restarted
+lazily, at the latest when their size is next set (:func:`bearingless.sweep.sweep`
+limits BLAS to one thread before it forks, so that this happens only when it restores
+the limit at its end);
 the package has no numba ``parallel`` kernels, so numba starts no threads.
 A library of the caller's that starts native threads of its own and is not fork-safe
 is not detected. macOS gets spawn, as it is Python's default there (system libraries
