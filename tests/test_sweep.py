@@ -443,10 +443,10 @@ def test_local_processes_equal_the_serial_run_bitwise() -> None:
 
 
 def test_refinement_on_local_processes_equals_the_serial_run() -> None:
-    # case III-T over 7 pitches refines one step: its intermediate points run on the
+    # case III-T over 5 pitches refines one step: its intermediate points run on the
     # workers too, and the tracks are those of the serial run
     cfg = load_config("case-III-T")
-    vary = {"analysis.pitch": list(np.linspace(0.0, 0.3, 7))}
+    vary = {"analysis.pitch": list(np.linspace(0.0, 0.3, 5))}
     serial = sweep(cfg, vary, chunk_size=2)
     assert serial.tracking[0].refined
     _assert_same(serial, sweep(cfg, vary, chunk_size=2, jobs=2))

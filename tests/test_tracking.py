@@ -13,7 +13,7 @@ from numpy.testing import assert_allclose
 
 import bearingless.tracking
 from bearingless.errors import BearinglessError
-from bearingless.modes import Modes, second_order_modes
+from bearingless.modes import Modes, modes_from_eigenvectors, second_order_modes
 from bearingless.multiblade import multiblade_names, to_fixed_frame
 from bearingless.tracking import mac, track
 from oracles_coleman import isotropic_rotor, rotating_matrices
@@ -71,6 +71,33 @@ def test_crossing_is_tracked_through_not_swapped() -> None:
         assert tr.swaps == (crossing,), "a true crossing stays a swap at any step"
 
 
+def test_crossing_of_modes_kept_apart_by_damping_needs_no_refinement() -> None:
+    """omega_a = p crosses omega_b = 2 while sigma_a = 0.005 and sigma_b = 1.5 1/s.
+
+    The eigenvalues never come within 1.4 1/s of each other, while each moves at most
+    0.2 rad/s per step: they cannot veer within a step, so the crossing is neither a
+    swap to refine nor ambiguous, and the tracks follow the shapes through it.
+    """
+
+    def modes_at(p: float) -> Modes:
+        return second_order_modes(
+            np.eye(2), np.diag([0.01, 3.0]), np.diag([p**2, 4.0]), ["a", "b"]
+        )
+
+    params = np.arange(1.05, 3.0, 0.2)
+    calls: list[tuple[float, float]] = []
+
+    def refine(pa: float, pb: float) -> list[Modes]:
+        calls.append((pa, pb))
+        return [modes_at(p) for p in np.linspace(pa, pb, 5)[1:-1]]
+
+    tr = track([modes_at(p) for p in params], params, refine=refine)
+    a = tr.labels.index("a")
+    assert_allclose(tr.omega[:, a], np.sqrt(params**2 - 0.005**2), rtol=1e-12)
+    assert_allclose(tr.sigma[:, 1 - a], 1.5, rtol=1e-12)
+    assert (tr.swaps, tr.ambiguous, tr.refined, calls) == ((), (), (), [])
+
+
 def test_veering_pair_keeps_its_branch_and_exchanges_shape() -> None:
     # K = [[p^2, 0.3], [0.3, 4]]: the frequencies veer near p = 2 and the shapes exchange
     def modes_at(p: float) -> Modes:
@@ -120,6 +147,31 @@ def test_ambiguous_step_is_flagged_and_resolved_by_refinement() -> None:
     assert calls[0] == (1.0, 2.0)
     low = tr.labels.index("a")
     assert np.all(tr.omega[:, low] < tr.omega[:, 1 - low])
+
+
+def test_modes_alike_at_one_point_are_flagged_but_not_refined() -> None:
+    """Two modes with nearly equal shapes (MAC 0.999) and eigenvalues (1 % apart).
+
+    Every step is ambiguous, but the rival is within the margin of the mode at the
+    same point too, so no step size separates them: reported, not refined (a rotor's
+    collective lag and flap do this over a range of rotor speed).
+    """
+
+    def modes_at(p: float) -> Modes:
+        s = np.array([-0.1 + (2.0 + 0.1 * p) * 1j, -0.1 + (2.02 + 0.1 * p) * 1j])
+        v = np.array([[1.0, 1.0], [0.1, 0.13]], dtype=complex)
+        return modes_from_eigenvectors(s, v, dof_names=["a", "b"], weights=[1.0, 1.0])
+
+    params = np.linspace(0.0, 1.0, 5)
+    calls: list[tuple[float, float]] = []
+
+    def refine(pa: float, pb: float) -> list[Modes]:
+        calls.append((pa, pb))
+        return [modes_at(p) for p in np.linspace(pa, pb, 5)[1:-1]]
+
+    tr = track([modes_at(p) for p in params], params, refine=refine)
+    assert tr.ambiguous == (0, 1, 2, 3)
+    assert (tr.refined, calls) == ((), [])
 
 
 def test_pair_becoming_two_real_roots_starts_a_track() -> None:

@@ -525,6 +525,7 @@ def _track_rows(
     # an integer key (rotor.blades) has no intermediate values to refine with
     integral = any(isinstance(a[0], int) for a in plan.axes)
     done: dict[tuple[float, float], list[Modes] | None] = {}
+    memo: dict[Any, Any] = {}  # step assignments, kept between passes (same Modes objects)
     while True:
         wanted: dict[tuple[float, float], _Refinement] = {}
         out = []
@@ -536,7 +537,7 @@ def _track_rows(
                 continue
             refine = None if integral else _refiner(plan, row, done, wanted)
             params = np.array(idx, np.float64)
-            out.append(track(modes, params, refine=refine, max_depth=REFINE_DEPTH))
+            out.append(track(modes, params, refine=refine, max_depth=REFINE_DEPTH, memo=memo))
         if not wanted:
             return out
         steps = list(wanted)

@@ -15,7 +15,13 @@ shape (a rotor's regressing and progressing lag, which share one multiblade whir
 shape, MAC near 1) are told apart by their eigenvalues. A step that leaps
 a narrow veering cannot tell it from a crossing by the shapes at its ends; such steps
 (two tracks that swap their frequency order) and steps whose correlations are
-ambiguous are refined by the caller's ``refine`` hook when given, else reported.
+ambiguous are refined by the caller's ``refine`` hook when given, else reported. A
+veering needs the two eigenvalues nearly coincident in the complex plane, so a swap
+counts only for a pair whose straight eigenvalue paths over the step come within
+their combined movement of each other: two modes kept apart by their damping (the
+lightly damped regressing lag and a heavily damped flap-body mode whose frequency it
+crosses) cross without refinement, since with each moving less than their distance
+they cannot meet within the step.
 
 Between neighbouring points ``a`` and ``b`` the assignment minimizes (Hungarian
 algorithm, ``scipy.optimize.linear_sum_assignment``) the cost
@@ -195,6 +201,8 @@ class _Step:
     mac: FloatArray
     ambiguous: bool
     swap: bool
+    #: an ambiguity a smaller step can resolve (not two modes alike at one point)
+    resolvable: bool = True
 
 
 def _degenerate(s: NDArray[np.complex128]) -> NDArray[np.bool_]:
@@ -216,26 +224,69 @@ def _assign(
     values = np.full(len(a), np.nan)
     values[rows] = M[rows, cols]
     deg_a, deg_b = _degenerate(sa), _degenerate(sb)
-    ambiguous = False
+    ambiguous = resolvable = False
+    alike_a = alike_b = None
     for i, j in zip(rows.tolist(), cols.tolist(), strict=True):
-        rival_b = cost[i, ~deg_b[j]]
-        rival_a = cost[~deg_a[i], j]
-        rival = min(np.min(rival_b, initial=np.inf), np.min(rival_a, initial=np.inf))
-        ambiguous = ambiguous or bool(rival < cost[i, j] + margin)
-    return _Step(target=target, mac=values, ambiguous=ambiguous, swap=_swapped(sa, sb, target))
+        close_b = (cost[i] < cost[i, j] + margin) & ~deg_b[j]
+        close_a = (cost[:, j] < cost[i, j] + margin) & ~deg_a[i]
+        if not (close_a.any() or close_b.any()):
+            continue
+        ambiguous = True
+        if resolvable:
+            continue
+        # A rival alike the assigned mode at one point (shapes and eigenvalues within
+        # the margin) stays a rival at any step: refining cannot separate them.
+        if alike_a is None:
+            alike_a = _self_cost(a, mass, eigenvalue_weight) < margin
+            alike_b = _self_cost(b, mass, eigenvalue_weight) < margin
+        assert alike_b is not None
+        resolvable = bool(np.any(close_b & ~alike_b[j]) or np.any(close_a & ~alike_a[i]))
+    return _Step(
+        target=target,
+        mac=values,
+        ambiguous=ambiguous,
+        swap=_swapped(sa, sb, target),
+        resolvable=resolvable,
+    )
+
+
+def _self_cost(a: Modes, mass: ArrayLike | None, eigenvalue_weight: float) -> FloatArray:
+    """Return the assignment cost between the modes of one point (zero on the diagonal)."""
+    s = a.eigenvalues
+    scale = np.maximum(np.maximum(np.abs(s)[:, None], np.abs(s)[None, :]), 1e-300)
+    out = 1.0 - mac(a, a, mass) + eigenvalue_weight * np.abs(s[:, None] - s[None, :]) / scale
+    return np.asarray(out, dtype=np.float64)
 
 
 def _swapped(
     sa: NDArray[np.complex128], sb: NDArray[np.complex128], target: NDArray[np.intp]
 ) -> bool:
-    """Whether two assigned modes reverse their frequency order from ``a`` to ``b``."""
+    """Whether two assigned modes that could have met reverse their frequency order.
+
+    A reversal counts only when the two eigenvalues come within their combined
+    movement of each other on the straight paths from ``a`` to ``b``: a veering needs
+    the pair nearly coincident in the complex plane, and a pair kept apart by its
+    damping (a lag mode crossing the frequency of a heavily damped flap mode) cannot
+    veer within a step over which each moves less than that distance (module notes).
+    """
     rows = np.flatnonzero(target >= 0)
     cols = target[rows]
     om_a, om_b = sa.imag[rows], sb.imag[cols]
     before = np.sign(om_a[:, None] - om_a[None, :])
     after = np.sign(om_b[:, None] - om_b[None, :])
     tied = _degenerate(sa)[np.ix_(rows, rows)] | _degenerate(sb)[np.ix_(cols, cols)]
-    return bool(np.any((before * after < 0) & ~tied))
+    reversed_ = (before * after < 0) & ~tied
+    if not np.any(reversed_):
+        return False
+    # distance of the straight paths: |d0 + t (d1 - d0)|, minimum over t in [0, 1]
+    xa, xb = sa[rows], sb[cols]
+    d0 = xa[:, None] - xa[None, :]
+    dd = (xb[:, None] - xb[None, :]) - d0
+    t = np.clip(-np.real(d0 * np.conj(dd)) / np.maximum(np.abs(dd) ** 2, 1e-300), 0.0, 1.0)
+    closest = np.abs(d0 + t * dd)
+    moved = np.abs(xb - xa)
+    reach = moved[:, None] + moved[None, :]
+    return bool(np.any(reversed_ & (closest <= reach)))
 
 
 def _compose(first: _Step, second: _Step) -> _Step:
@@ -247,6 +298,7 @@ def _compose(first: _Step, second: _Step) -> _Step:
         mac=np.fmin(first.mac, sec),
         ambiguous=first.ambiguous or second.ambiguous,
         swap=False,
+        resolvable=first.resolvable or second.resolvable,
     )
 
 
@@ -259,6 +311,7 @@ def track(
     margin: float = 0.1,
     refine: Refine | None = None,
     max_depth: int = 4,
+    memo: dict[Any, Any] | None = None,
 ) -> Tracking:
     """Assign identities to the modes of a sweep.
 
@@ -285,6 +338,10 @@ def track(
         recursively to ``max_depth`` levels.
     max_depth
         Deepest refinement [-].
+    memo
+        A dict kept by the caller between calls on the same :class:`Modes` objects
+        (kept alive meanwhile: the key is their identity) with the same ``mass``,
+        ``eigenvalue_weight`` and ``margin``: the assignment of a step is computed once.
 
     Returns
     -------
@@ -320,8 +377,15 @@ def track(
 
     def step(a: Modes, b: Modes, pa: float, pb: float, depth: int) -> _Step:
         nonlocal called
-        st = _assign(a, b, mass, eigenvalue_weight, margin)
-        if refine is None or depth >= max_depth or not (st.ambiguous or st.swap):
+        key = (id(a), id(b))
+        if memo is not None and key in memo:
+            st: _Step = memo[key]
+        else:
+            st = _assign(a, b, mass, eigenvalue_weight, margin)
+            if memo is not None:
+                memo[key] = st
+        wanted = (st.ambiguous and st.resolvable) or st.swap
+        if refine is None or depth >= max_depth or not wanted:
             return st
         called = True
         middle = list(refine(pa, pb))
@@ -334,7 +398,13 @@ def track(
             out = _compose(out, step(chain[k], chain[k + 1], pts[k], pts[k + 1], depth + 1))
         # judged on the end points: an intermediate point exactly at a crossing is a tie
         swap = _swapped(a.eigenvalues, b.eigenvalues, out.target)
-        return _Step(target=out.target, mac=out.mac, ambiguous=out.ambiguous, swap=swap)
+        return _Step(
+            target=out.target,
+            mac=out.mac,
+            ambiguous=out.ambiguous,
+            swap=swap,
+            resolvable=out.resolvable,
+        )
 
     n0 = len(sweep[0])
     columns: list[list[int]] = [[i] for i in range(n0)]
