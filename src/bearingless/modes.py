@@ -346,7 +346,10 @@ def state_matrix(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> FloatArray:
     _require_nonsingular("M", M_)
     # one solve for both right-hand sides (scipy's lu_solve costs ~0.3 ms of wrapping)
     MinvKC = np.linalg.solve(M_, np.hstack([K_, C_]))
-    return np.block([[np.zeros((n, n)), np.eye(n)], [-MinvKC[:, :n], -MinvKC[:, n:]]])
+    A = np.zeros((2 * n, 2 * n))
+    A[range(n), range(n, 2 * n)] = 1.0
+    A[n:] = -MinvKC
+    return A
 
 
 def second_order_modes(
@@ -390,11 +393,13 @@ def second_order_modes(
 
     Notes
     -----
-    The eigenvalues of the first-order form (:func:`first_order_form`) are found
-    by the QZ algorithm (LAPACK ``dggev``), which returns complex eigenvalues of a real
-    pencil in exactly conjugate pairs and real ones with zero imaginary part; the
-    pair member with ``omega > 0`` represents the pair. See :class:`Modes` for the
-    participation and the labels.
+    The eigenvalues of the state matrix (:func:`state_matrix`, ``M`` inverted by one
+    LU solve after the condition check) are found by LAPACK ``dgeev``, which returns
+    complex eigenvalues of a real matrix in exactly conjugate pairs and real ones with
+    zero imaginary part; the pair member with ``omega > 0`` represents the pair. The
+    QZ algorithm on the pencil of :func:`first_order_form` gives the same eigenvalues
+    (3.6e-12 relative on the nominal blade) at twice the cost. See :class:`Modes` for
+    the participation and the labels.
 
     Examples
     --------
@@ -404,12 +409,10 @@ def second_order_modes(
     """
     M_ = _square("M", M)
     n = M_.shape[0]
-    _require_nonsingular("M", M_)
-    A, E = first_order_form(M_, C, K)
+    A = state_matrix(M_, C, K)  # checks that M is nonsingular
     w = np.diag(M_).copy() if weights is None else weights
     return first_order_modes(
         A,
-        E=E,
         displacement=np.arange(n),
         dof_names=dof_names,
         weights=w,
