@@ -171,7 +171,8 @@ def _merged_stations(stations: Array) -> Array:
         return stations
     lift, drag = stations[:G], stations[G:]
     layout = not np.any(lift[:, 8]) and not np.any(drag[:, 7])
-    if not (layout and np.allclose(lift[:, :7], drag[:, :7], rtol=1e-14, atol=1e-14)):
+    same = np.abs(lift[:, :7] - drag[:, :7]) <= 1e-14 * (1.0 + np.abs(drag[:, :7]))
+    if not (layout and same.all()):  # np.allclose, without its 30 us of generality
         return stations
     merged = lift.copy()
     merged[:, 8] = drag[:, 8]

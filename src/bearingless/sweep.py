@@ -51,6 +51,7 @@ True
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import numbers
 import time
@@ -310,6 +311,16 @@ class _Chunk:
         )
 
 
+@functools.lru_cache(maxsize=1)
+def _blas_libraries() -> Any:
+    """Return the loaded BLAS libraries (threadpoolctl scans them once: 0.6 ms a scan).
+
+    The BLAS of numpy and scipy are loaded when the package is imported; their thread
+    counts are read live from the controllers at each use.
+    """
+    return ThreadpoolController().select(user_api="blas")
+
+
 @contextlib.contextmanager
 def _single_threaded_blas() -> Iterator[None]:
     """Run every loaded BLAS library on one thread inside; leave it if it already is.
@@ -330,7 +341,7 @@ def _single_threaded_blas() -> Iterator[None]:
     forked workers restarts the pools of this process: their threads then spin for
     about 0.1 s each, after the sweep (0.19 s of CPU measured, numpy's and scipy's).
     """
-    blas = ThreadpoolController().select(user_api="blas")
+    blas = _blas_libraries()
     if all(lib.num_threads == 1 for lib in blas.lib_controllers):
         yield
         return

@@ -224,28 +224,24 @@ def _assign(
     values = np.full(len(a), np.nan)
     values[rows] = M[rows, cols]
     deg_a, deg_b = _degenerate(sa), _degenerate(sb)
-    ambiguous = resolvable = False
-    alike_a = alike_b = None
-    for i, j in zip(rows.tolist(), cols.tolist(), strict=True):
-        close_b = (cost[i] < cost[i, j] + margin) & ~deg_b[j]
-        close_a = (cost[:, j] < cost[i, j] + margin) & ~deg_a[i]
-        if not (close_a.any() or close_b.any()):
-            continue
-        ambiguous = True
-        if resolvable:
-            continue
+    # rivals of each assigned pair (i, j): modes of b for i, of a for j, within the
+    # margin of c_ij and not degenerate with j (resp. i)
+    c_ij = cost[rows, cols][:, None] + margin
+    close_b = (cost[rows] < c_ij) & ~deg_b[cols]
+    close_a = np.less(cost[:, cols].T, c_ij) & ~deg_a[rows]
+    ambiguous = bool(close_b.any() or close_a.any())
+    resolvable = False
+    if ambiguous:
         # A rival alike the assigned mode at one point (shapes and eigenvalues within
         # the margin) stays a rival at any step: refining cannot separate them.
-        if alike_a is None:
-            alike_a = _self_cost(a, mass, eigenvalue_weight) < margin
-            alike_b = _self_cost(b, mass, eigenvalue_weight) < margin
-        assert alike_b is not None
-        resolvable = bool(np.any(close_b & ~alike_b[j]) or np.any(close_a & ~alike_a[i]))
+        alike_a = _self_cost(a, mass, eigenvalue_weight) < margin
+        alike_b = _self_cost(b, mass, eigenvalue_weight) < margin
+        resolvable = bool(np.any(close_b & ~alike_b[cols]) or np.any(close_a & ~alike_a[rows]))
     return _Step(
         target=target,
         mac=values,
         ambiguous=ambiguous,
-        swap=_swapped(sa, sb, target),
+        swap=_swapped(sa, sb, target, deg_a, deg_b),
         resolvable=resolvable,
     )
 
@@ -259,7 +255,11 @@ def _self_cost(a: Modes, mass: ArrayLike | None, eigenvalue_weight: float) -> Fl
 
 
 def _swapped(
-    sa: NDArray[np.complex128], sb: NDArray[np.complex128], target: NDArray[np.intp]
+    sa: NDArray[np.complex128],
+    sb: NDArray[np.complex128],
+    target: NDArray[np.intp],
+    deg_a: NDArray[np.bool_] | None = None,
+    deg_b: NDArray[np.bool_] | None = None,
 ) -> bool:
     """Whether two assigned modes that could have met reverse their frequency order.
 
@@ -272,9 +272,14 @@ def _swapped(
     rows = np.flatnonzero(target >= 0)
     cols = target[rows]
     om_a, om_b = sa.imag[rows], sb.imag[cols]
+    order = np.argsort(om_a, kind="stable")
+    if np.all(np.diff(om_b[order]) > 0.0):  # the common case: the order is kept
+        return False
     before = np.sign(om_a[:, None] - om_a[None, :])
     after = np.sign(om_b[:, None] - om_b[None, :])
-    tied = _degenerate(sa)[np.ix_(rows, rows)] | _degenerate(sb)[np.ix_(cols, cols)]
+    deg_a = _degenerate(sa) if deg_a is None else deg_a
+    deg_b = _degenerate(sb) if deg_b is None else deg_b
+    tied = deg_a[np.ix_(rows, rows)] | deg_b[np.ix_(cols, cols)]
     reversed_ = (before * after < 0) & ~tied
     if not np.any(reversed_):
         return False
