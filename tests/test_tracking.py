@@ -80,9 +80,7 @@ def test_crossing_of_modes_kept_apart_by_damping_needs_no_refinement() -> None:
     """
 
     def modes_at(p: float) -> Modes:
-        return second_order_modes(
-            np.eye(2), np.diag([0.01, 3.0]), np.diag([p**2, 4.0]), ["a", "b"]
-        )
+        return second_order_modes(np.eye(2), np.diag([0.01, 3.0]), np.diag([p**2, 4.0]), ["a", "b"])
 
     params = np.arange(1.05, 3.0, 0.2)
     calls: list[tuple[float, float]] = []
