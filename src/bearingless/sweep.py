@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import itertools
 import math
 import numbers
 import time
@@ -81,7 +82,7 @@ from .sweepresult import (
     _rows,
     assemble,
 )
-from .tracking import Tracking, track
+from .tracking import Tracking, assignment, memo_key, track
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
@@ -302,13 +303,29 @@ class _Chunk:
 
     cfg: Config
     points: tuple[tuple[int, dict[str, Any], int], ...]
+    row_length: int = 0  #: points per row (0: one row), for the tracking steps
 
     @classmethod
     def of(cls, plan: _Plan, start: int, stop: int) -> _Chunk:
         return cls(
             plan.cfg,
             tuple((k, plan.settings(k), plan.parent(k, start)) for k in range(start, stop)),
+            plan.row_length,
         )
+
+
+@dataclass(frozen=True, slots=True)
+class _ChunkResult:
+    """A chunk's points and the tracking assignments between its neighbouring points.
+
+    ``steps[k, k + 1]`` is :func:`bearingless.tracking.assignment` of points ``k`` and
+    ``k + 1`` of one row, both converged: computed where the chunk ran, so that the
+    tracking in the calling process does only the steps between chunks (the same
+    arithmetic on the same arrays wherever it runs: bitwise the same result).
+    """
+
+    points: list[PointResult]
+    steps: dict[tuple[int, int], Any]
 
 
 @functools.lru_cache(maxsize=1)
@@ -349,13 +366,19 @@ def _single_threaded_blas() -> Iterator[None]:
         yield
 
 
-def _run_chunk(chunk: _Chunk) -> list[PointResult]:
+def _run_chunk(chunk: _Chunk) -> _ChunkResult:
     """Analyse the points of one chunk in order, each warm-started from its parent.
 
     BLAS runs single-threaded (:func:`_single_threaded_blas`).
     """
     with _single_threaded_blas():
-        return _run_points(chunk)
+        out = _run_points(chunk)
+        steps = {}
+        for a, b in itertools.pairwise(out):
+            same_row = chunk.row_length == 0 or b.index % chunk.row_length != 0
+            if a.modes is not None and b.modes is not None and b.index == a.index + 1 and same_row:
+                steps[a.index, b.index] = assignment(a.modes, b.modes)
+        return _ChunkResult(out, steps)
 
 
 def _run_points(chunk: _Chunk) -> list[PointResult]:
@@ -523,7 +546,10 @@ _EMPTY_TRACKING = Tracking(
 
 
 def _track_rows(
-    plan: _Plan, points: Sequence[PointResult | None], workers: _Workers
+    plan: _Plan,
+    points: Sequence[PointResult | None],
+    workers: _Workers,
+    chunk_steps: Mapping[tuple[int, int], Any] | None = None,
 ) -> list[Tracking]:
     """Track the modes of each row through its converged points, refining in batches.
 
@@ -536,7 +562,12 @@ def _track_rows(
     # an integer key (rotor.blades) has no intermediate values to refine with
     integral = any(isinstance(a[0], int) for a in plan.axes)
     done: dict[tuple[float, float], list[Modes] | None] = {}
-    memo: dict[Any, Any] = {}  # step assignments, kept between passes (same Modes objects)
+    # step assignments, kept between passes (same Modes objects), from the chunks' own
+    memo: dict[Any, Any] = {}
+    for (i, j), step in (chunk_steps or {}).items():
+        a, b = points[i], points[j]
+        if a is not None and b is not None and a.modes is not None and b.modes is not None:
+            memo[memo_key(a.modes, b.modes)] = step
     while True:
         wanted: dict[tuple[float, float], _Refinement] = {}
         out = []
@@ -648,8 +679,11 @@ def sweep(
     todo = [(a, b) for a, b in chunks if any(p is None for p in points[a:b])]
     started = time.perf_counter()
 
-    def done(records: list[PointResult]) -> None:
-        for r in records:
+    steps: dict[tuple[int, int], Any] = {}
+
+    def done(result: _ChunkResult) -> None:
+        steps.update(result.steps)
+        for r in result.points:
             points[r.index] = r
         if progress is not None:
             finished = [p for p in points if p is not None]
@@ -665,10 +699,29 @@ def sweep(
             )
 
     # BLAS limited here, before any worker is forked (see _single_threaded_blas)
-    with _single_threaded_blas(), _Workers(jobs, client) as workers:
-        workers.run(_run_chunk, [_Chunk.of(plan, a, b) for a, b in todo], done)
-        tracking = _track_rows(plan, points, workers)
+    with _single_threaded_blas():
+        if jobs > 1 and client is None and todo:
+            _load_kernels(plan, todo[0][0])
+        with _Workers(jobs, client) as workers:
+            workers.run(_run_chunk, [_Chunk.of(plan, a, b) for a, b in todo], done)
+            tracking = _track_rows(plan, points, workers, steps)
     return _result(plan, points, tracking)
+
+
+def _load_kernels(plan: _Plan, index: int) -> None:
+    """Analyse point ``index`` once here, so that forked workers inherit loaded kernels.
+
+    The first analysis in a process loads the compiled kernels from numba's cache
+    (0.2 s); done before the fork it is paid once instead of once per process (the
+    result is discarded: the chunk that holds the point analyses it again).
+    """
+    try:
+        cfg = plan.cfg
+        for key, value in plan.settings(index).items():
+            cfg = replace_key(cfg, key, value)
+        analyze(cfg)
+    except BearinglessError:  # the point's own chunk records the failure
+        pass
 
 
 def _check_resume(plan: _Plan, resume: SweepResult) -> None:

@@ -51,7 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import BearinglessError
 from .modes import Modes
 
-__all__ = ["Tracking", "mac", "track"]
+__all__ = ["Tracking", "assignment", "mac", "memo_key", "track"]
 
 FloatArray = NDArray[np.float64]
 Refine = Callable[[float, float], Sequence[Modes]]
@@ -307,6 +307,47 @@ def _compose(first: _Step, second: _Step) -> _Step:
     )
 
 
+def assignment(
+    a: Modes,
+    b: Modes,
+    *,
+    mass: ArrayLike | None = None,
+    eigenvalue_weight: float = 0.5,
+    margin: float = 0.1,
+) -> Any:
+    """Return the assignment of one step, for the ``memo`` of :func:`track`.
+
+    Parameters
+    ----------
+    a, b
+        Modes at two neighbouring points.
+    mass, eigenvalue_weight, margin
+        As :func:`track` (its defaults); the memo must be used with the same.
+
+    Returns
+    -------
+    object
+        Opaque: store it as ``memo[memo_key(a, b)]``.
+    """
+    return _assign(a, b, mass, eigenvalue_weight, margin)
+
+
+def memo_key(a: Modes, b: Modes) -> tuple[int, int]:
+    """Return the key of the step from ``a`` to ``b`` in the ``memo`` of :func:`track`.
+
+    Parameters
+    ----------
+    a, b
+        Modes at two neighbouring points (kept alive while the memo is used).
+
+    Returns
+    -------
+    tuple
+        Their identities.
+    """
+    return (id(a), id(b))
+
+
 def track(
     sweep: Sequence[Modes],
     parameters: ArrayLike | None = None,
@@ -382,7 +423,7 @@ def track(
 
     def step(a: Modes, b: Modes, pa: float, pb: float, depth: int) -> _Step:
         nonlocal called
-        key = (id(a), id(b))
+        key = memo_key(a, b)
         if memo is not None and key in memo:
             st: _Step = memo[key]
         else:
