@@ -712,3 +712,21 @@ def test_a_lambda_link_runs_on_local_processes() -> None:
     result = sweep(cfg, vary, link=link, jobs=2, chunk_size=2)
     assert np.array_equal(result.parameters["flexbeam.pitch"], [0.0, 0.05, 0.1])
     _assert_same(result, sweep(cfg, vary, link=link, chunk_size=2))
+
+
+def test_tracking_from_the_chunks_steps_equals_tracking_afresh() -> None:
+    """The chunks' own step assignments (computed where they ran) change nothing.
+
+    Tracking the sweep's modes afresh, with the same refinement answers, gives the same
+    order of the modes at every point: the memo only saves work.
+    """
+    from bearingless.tracking import track
+
+    cfg = load_config("case-III-T")
+    result = sweep(cfg, {"analysis.pitch": list(np.linspace(0.0, 0.3, 13))}, chunk_size=4)
+    tracking = result.tracking[0]
+    assert tracking.refined == ()  # no refinement: the comparison needs no hook
+    modes = [p.modes for p in result.points]
+    afresh = track(modes, np.arange(13, dtype=float))
+    np.testing.assert_array_equal(tracking.order, afresh.order)
+    np.testing.assert_array_equal(tracking.eigenvalues, afresh.eigenvalues)
