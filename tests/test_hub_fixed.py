@@ -10,6 +10,8 @@ Oracles:
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import scipy.linalg
@@ -17,7 +19,7 @@ from numpy.testing import assert_allclose
 
 from bearingless.analysis import analyze, hub_fixed_modes
 from bearingless.blade import BLADE_DOFS, ROTATION, TRANSLATION
-from bearingless.config import load_config
+from bearingless.config import load_config, replace_key
 from bearingless.equilibrium import RotorModel, blade_loads, solve_equilibrium
 from bearingless.flexbeam import solve_tip_pose
 from bearingless.frames import angular_velocity_matrix, rotation_from_angles, skew
@@ -299,3 +301,35 @@ def test_lag_damper_spring_is_conservative() -> None:
     assert_allclose(sys_.K, sys_.K.T, atol=1e-8 * np.abs(sys_.K).max())
     modes = hub_fixed_modes(rotor, sys_)
     assert np.all(np.abs(modes.sigma) < 1e-7 * np.abs(modes.eigenvalues).max())
+
+
+def test_second_order_predictor_from_a_chain_of_neighbours() -> None:
+    """The change of the exact tangent between neighbours is the second derivative.
+
+    ``curvature = (t(v + h) - t(v)) / h`` approximates ``x''(v + h/2)``; the central
+    second difference of three cold solutions gives ``x''(v + h/2)`` to O(h^2) and the
+    solutions' residual 1e-12 over h^2 = 2.5e-5 leaves 4e-8 of the scale: 2 % of each
+    entry's largest value (h x''' / x'' ~ 1e-2 for a step of 0.005 rad; measured 3e-4). At the
+    default tolerance a third point predicted to second order then needs fewer Newton
+    iterations than from the first order alone, and reaches the same solution.
+    """
+    cfg = replace_key(load_config("nominal"), "solver.tolerance", 1e-12)
+    rotor = RotorModel.from_config(cfg)
+    h, v = 0.005, 0.1
+    a = solve_equilibrium(rotor, ("pitch", v))
+    b = solve_equilibrium(rotor, ("pitch", v + h), guess=a)
+    assert not np.any(a.curvature)  # cold: no neighbour, no curvature
+    cold = [solve_equilibrium(rotor, ("pitch", v + k * h / 2)) for k in (-1, 1, 3)]
+    x = [np.r_[e.q, e.control_input, e.inflow_ratio] for e in cold]
+    second = (x[2] - 2.0 * x[1] + x[0]) / h**2
+    scale = np.max(np.abs(second))
+    assert np.max(np.abs(b.curvature - second)) < 0.02 * scale
+    # the same chain at the default tolerance (1e-10), as a sweep runs it
+    rotor = RotorModel.from_config(load_config("nominal"))
+    a = solve_equilibrium(rotor, ("pitch", v))
+    b = solve_equilibrium(rotor, ("pitch", v + h), guess=a)
+    first_only = dataclasses.replace(b, curvature=np.zeros(8))
+    c2 = solve_equilibrium(rotor, ("pitch", v + 2 * h), guess=b)
+    c1 = solve_equilibrium(rotor, ("pitch", v + 2 * h), guess=first_only)
+    assert c2.iterations < c1.iterations
+    assert_allclose(c2.q, c1.q, rtol=1e-8, atol=1e-12)

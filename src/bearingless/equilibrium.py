@@ -27,7 +27,11 @@ Continuation: differentiating :math:`R(x(v), v) = 0` with respect to the target 
 of the target row (the seventh), from the converged Jacobian: one more solve with it.
 A neighbouring point of the same model starts Newton from the predictor
 :math:`x_0 = x_g + (dx/dv)(v - v_g)` (plus the response to the inflow change when the
-thrust sets the inflow), so its first residual is of second order in the step.
+thrust sets the inflow), so its first residual is of second order in the step. When
+the guess was itself predicted from a neighbour, the change of the exact tangent
+between the two, :math:`\kappa = (t - t_g)/(v - v_g)`, adds the second-order term
+:math:`\tfrac12\kappa (v - v_g)^2`: in a sweep the first residual is then of third order
+and a warm point needs 2 Newton iterations instead of 3 (``tests/test_hub_fixed.py``).
 
 The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) angle of the
 [H79] sequence of the blade frame in hub axes, :math:`C_{hub,blade} = R_3 R_2 R_1(\theta_{0.75})`
@@ -322,6 +326,9 @@ class Equilibrium:
     inflow_tangent: Array
     key: bytes  #: :attr:`RotorModel.key` of the model it was solved for
     dofs: tuple[str, ...] = field(default=BLADE_DOFS)  #: names of the entries of ``q``
+    #: d2 x / d(target value)^2, the change of ``tangent`` from the guess it was
+    #: predicted from (zero without one): the second-order term of the next predictor
+    curvature: Array = field(default_factory=lambda: np.zeros(8))
 
     @property
     def tip_rotation(self) -> Array:
@@ -420,8 +427,10 @@ def solve_equilibrium(
         x = np.concatenate([guess.q, [guess.control_input, guess.inflow_ratio]])
         fb_guess = guess.flexbeam
         if guess.key == rotor.key and guess.target[0] == kind:
-            # Same model, another target value: first-order predictor along the branch.
-            predicted = guess.tangent * (value - guess.target[1])
+            # Same model, another target value: predictor along the branch, second order
+            # when the guess carries the change of its tangent from its own neighbour.
+            step = value - guess.target[1]
+            predicted = (guess.tangent + 0.5 * step * guess.curvature) * step
             predicted += guess.inflow_tangent * (lam_fixed - guess.inflow_ratio)  # 0 if solved
             x += _limit_rotation(predicted) * predicted
     if not solve_inflow:
@@ -526,6 +535,11 @@ def solve_equilibrium(
         inflow_tangent[7] = 1.0
     if not (np.all(np.isfinite(tangent)) and np.all(np.isfinite(inflow_tangent))):
         tangent[:], inflow_tangent[:] = 0.0, 0.0  # no predictor from a singular point
+    curvature = np.zeros(8)
+    if guess is not None and guess.key == rotor.key and guess.target[0] == kind:
+        step = value - guess.target[1]
+        if step != 0.0 and np.any(guess.tangent):
+            curvature = (tangent - guess.tangent) / step
     return Equilibrium(
         q=x[:6].copy(),
         control_input=float(x[6]),
@@ -540,6 +554,7 @@ def solve_equilibrium(
         tangent=tangent,
         inflow_tangent=inflow_tangent,
         key=rotor.key,
+        curvature=curvature,
     )
 
 
