@@ -6,10 +6,6 @@ control systems I-IV, lag damper). The kernel evaluates them row by row in anoth
 order, so the two agree to round-off: each quantity to 1e-13 of its largest entry, the
 real part (the loads) and the imaginary part of a complex step (their derivatives, the
 step 1e-30 so that the imaginary part is the exact directional derivative times it).
-
-Also here, because the predictor of ``solve_equilibrium`` is built on the same
-complex-step Jacobian: the equilibrium's tangent against a central difference of
-converged solutions.
 """
 
 from __future__ import annotations
@@ -29,7 +25,6 @@ from bearingless.equilibrium import (
     RotorModel,
     blade_loads,
     blade_loads_reference,
-    solve_equilibrium,
 )
 
 PRESETS = [name for name, _ in list_presets()]
@@ -152,51 +147,3 @@ def test_replaced_control_is_repacked() -> None:
     assert bare.key != rotor.key
     args = _inputs(np.random.default_rng(4), "hover", derivative=False)
     _assert_same(blade_loads(bare, **args), blade_loads_reference(bare, **args), "no damper")
-
-
-def _x(eq: Any) -> Any:
-    return np.r_[eq.q, eq.control_input, eq.inflow_ratio]
-
-
-@pytest.mark.parametrize(
-    ("preset", "kind", "value", "step"),
-    [
-        ("nominal", "pitch", 0.1, 1e-3),  # inflow solved for
-        ("case-IV-T", "pitch", 0.12, 1e-3),
-        ("air-resonance-IIA", "thrust", 2.0e4, 50.0),  # inflow set by the thrust
-    ],
-)
-def test_equilibrium_tangent_is_the_derivative(
-    preset: str, kind: str, value: float, step: float
-) -> None:
-    cfg = replace_key(load_config(preset), "solver.tolerance", 1e-12)
-    rotor = RotorModel.from_config(cfg)
-    eq = solve_equilibrium(rotor, (kind, value))
-    plus = solve_equilibrium(rotor, (kind, value + step))
-    minus = solve_equilibrium(rotor, (kind, value - step))
-    lam_slope = (plus.inflow_ratio - minus.inflow_ratio) / (2.0 * step)
-    derivative = eq.tangent + eq.inflow_tangent * lam_slope
-    central = (_x(plus) - _x(minus)) / (2.0 * step)
-    # central difference: truncation O(step^2) ~ 1e-6 relative; the solutions' residual
-    # 1e-12 over the step leaves 1e-9
-    scale = np.abs(central) + 1e-6 * np.max(np.abs(central))
-    assert np.max(np.abs(derivative - central) / scale) < 1e-4, f"{preset}, {kind}"
-
-
-@pytest.mark.parametrize("preset", ["nominal", "case-III-T", "air-resonance-IIA"])
-def test_predictor_reaches_the_cold_solution(preset: str) -> None:
-    cfg = load_config(preset)
-    rotor = RotorModel.from_config(cfg)
-    kind, value, step = ("pitch", cfg.analysis.pitch, 0.005)
-    if preset == "air-resonance-IIA":
-        kind, value, step = ("thrust", 2.0e4, 200.0)
-    eq0 = solve_equilibrium(rotor, (kind, value))
-    warm = solve_equilibrium(rotor, (kind, value + step), guess=eq0)
-    cold = solve_equilibrium(rotor, (kind, value + step))
-    assert warm.iterations < cold.iterations
-    assert_allclose(_x(warm), _x(cold), rtol=1e-8, atol=1e-12, err_msg=preset)
-    # another rotor speed: the guess is only a starting point (no predictor)
-    slower = RotorModel.from_config(replace_key(cfg, "rotor.speed_ratio", 0.95))
-    assert slower.key != rotor.key
-    other = solve_equilibrium(slower, (kind, value), guess=eq0)
-    assert_allclose(_x(other), _x(solve_equilibrium(slower, (kind, value))), rtol=1e-8, atol=1e-12)

@@ -5,7 +5,10 @@ Oracles:
 * a rigid body on a massless linear cantilever (non-rotating limit);
 * the hinged-blade flap damping sigma = gamma Omega / 16 (Lock number gamma);
 * conservation: in vacuum without dampers the system is gyroscopic-conservative;
-* the linearization against a central difference of the nonlinear residual.
+* the linearization against a central difference of the nonlinear residual;
+* continuation: the equilibrium's exact tangent against a central difference of
+  converged solutions, its change between neighbours against their second difference,
+  and warm starts reaching the cold solutions.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from numpy.testing import assert_allclose
 from bearingless.analysis import analyze, hub_fixed_modes
 from bearingless.blade import BLADE_DOFS, ROTATION, TRANSLATION
 from bearingless.config import load_config, replace_key
-from bearingless.equilibrium import RotorModel, blade_loads, solve_equilibrium
+from bearingless.equilibrium import Equilibrium, RotorModel, blade_loads, solve_equilibrium
 from bearingless.flexbeam import solve_tip_pose
 from bearingless.frames import angular_velocity_matrix, rotation_from_angles, skew
 from bearingless.linearize import linearize_hub_fixed
@@ -333,3 +336,54 @@ def test_second_order_predictor_from_a_chain_of_neighbours() -> None:
     c1 = solve_equilibrium(rotor, ("pitch", v + 2 * h), guess=first_only)
     assert c2.iterations < c1.iterations
     assert_allclose(c2.q, c1.q, rtol=1e-8, atol=1e-12)
+
+
+# equilibrium continuation: the exact tangent and the predictor
+
+
+def _x(eq: Equilibrium) -> np.ndarray:
+    return np.r_[eq.q, eq.control_input, eq.inflow_ratio]
+
+
+@pytest.mark.parametrize(
+    ("preset", "kind", "value", "step"),
+    [
+        ("nominal", "pitch", 0.1, 1e-3),  # inflow solved for
+        ("case-IV-T", "pitch", 0.12, 1e-3),
+        ("air-resonance-IIA", "thrust", 2.0e4, 50.0),  # inflow set by the thrust
+    ],
+)
+def test_equilibrium_tangent_is_the_derivative(
+    preset: str, kind: str, value: float, step: float
+) -> None:
+    cfg = replace_key(load_config(preset), "solver.tolerance", 1e-12)
+    rotor = RotorModel.from_config(cfg)
+    eq = solve_equilibrium(rotor, (kind, value))
+    plus = solve_equilibrium(rotor, (kind, value + step))
+    minus = solve_equilibrium(rotor, (kind, value - step))
+    lam_slope = (plus.inflow_ratio - minus.inflow_ratio) / (2.0 * step)
+    derivative = eq.tangent + eq.inflow_tangent * lam_slope
+    central = (_x(plus) - _x(minus)) / (2.0 * step)
+    # central difference: truncation O(step^2) ~ 1e-6 relative; the solutions' residual
+    # 1e-12 over the step leaves 1e-9
+    scale = np.abs(central) + 1e-6 * np.max(np.abs(central))
+    assert np.max(np.abs(derivative - central) / scale) < 1e-4, f"{preset}, {kind}"
+
+
+@pytest.mark.parametrize("preset", ["nominal", "case-III-T", "air-resonance-IIA"])
+def test_predictor_reaches_the_cold_solution(preset: str) -> None:
+    cfg = load_config(preset)
+    rotor = RotorModel.from_config(cfg)
+    kind, value, step = ("pitch", cfg.analysis.pitch, 0.005)
+    if preset == "air-resonance-IIA":
+        kind, value, step = ("thrust", 2.0e4, 200.0)
+    eq0 = solve_equilibrium(rotor, (kind, value))
+    warm = solve_equilibrium(rotor, (kind, value + step), guess=eq0)
+    cold = solve_equilibrium(rotor, (kind, value + step))
+    assert warm.iterations < cold.iterations
+    assert_allclose(_x(warm), _x(cold), rtol=1e-8, atol=1e-12, err_msg=preset)
+    # another rotor speed: the guess is only a starting point (no predictor)
+    slower = RotorModel.from_config(replace_key(cfg, "rotor.speed_ratio", 0.95))
+    assert slower.key != rotor.key
+    other = solve_equilibrium(slower, (kind, value), guess=eq0)
+    assert_allclose(_x(other), _x(solve_equilibrium(slower, (kind, value))), rtol=1e-8, atol=1e-12)
