@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from numpy.typing import NDArray
 
 from bearingless.aero import momentum_inflow_residual
 from bearingless.analysis import analyze
@@ -25,7 +26,7 @@ from bearingless.equilibrium import RotorModel
 from bearingless.errors import BearinglessError
 from bearingless.inflow import PITT_PETERS_MASS, InflowModel, condense, inflow_field
 from bearingless.linearize import LinearSystem
-from bearingless.modes import mixed_order_modes, second_order_modes
+from bearingless.modes import mixed_order_form, mixed_order_modes, second_order_modes
 
 OMEGA = 44.4
 LENGTH = 1e-3  # hinge limit: flexbeam 1 mm long, EI/l held fixed
@@ -313,3 +314,56 @@ def test_cli_analyze_reports_inflow_modes(capsys: pytest.CaptureFixture[str]) ->
     code = main(["analyze", "nominal", "--set", "aero.apparent_mass=-1"])
     assert code == 2
     assert "aero.apparent_mass" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_hill_with_inflow_equals_transition_matrix_floquet_for_a_failed_damper() -> None:
+    """Dissimilar blades with dynamic inflow: Hill's method against the transition matrix.
+
+    The rotating-frame system with the three inflow states (all blades individually, no
+    multiblade transform) in first-order form ``x' = E^-1 A x`` (the pencil of
+    :func:`bearingless.modes.mixed_order_form`, ``E`` nonsingular with apparent mass),
+    its transition matrix by DOP853 (rtol 1e-11), against Hill's method with a singular
+    leading matrix (QZ): real parts to 1e-6 of the largest |s|, as for frozen inflow in
+    tests/test_coupled.py (same softened flexbeam).
+    """
+    from bearingless.blade import BLADE_DOFS
+    from bearingless.coupled import rotating_frame_system
+    from bearingless.floquet import floquet_first_order
+    from bearingless.multiblade import fixed_frame_observer, multiblade_names
+
+    overrides = [
+        "rotor.blades=3",
+        "flexbeam.axial_stiffness=2e7",
+        "lag_damper.damping=3000",
+        "lag_damper.inoperative=[2]",
+        'aero.inflow="dynamic"',
+        "analysis.thrust=10000.0",
+    ]
+    res = analyze(load_config("ground-resonance-IIB", overrides))
+    assert res.method == "floquet"
+    model, eq = _coupled("ground-resonance-IIB", overrides)
+    Omega = model.rotor.blade.rotor_speed
+    first = [model.dofs.index(n) for n in model.inflow_dofs]
+
+    def state(t: float) -> NDArray[np.float64]:
+        A, E, _ = mixed_order_form(*rotating_frame_system(model, eq, Omega * t), first)
+        return np.linalg.solve(E, A)
+
+    _, _, disp = mixed_order_form(*rotating_frame_system(model, eq, 0.0), first)
+    n_fixed = model.n_fixed
+    dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs + model.inflow_dofs
+    tm = floquet_first_order(
+        state,
+        2 * np.pi / Omega,
+        displacement=disp,
+        dof_names=dofs,
+        weights=np.ones(len(dofs)),
+        observe=fixed_frame_observer(model.b, 6, n_fixed, Omega),
+        n_samples=64,
+    )
+    scale = np.abs(res.modes.eigenvalues).max()
+    ref = np.sort(res.modes.sigma)
+    ours = np.sort(tm.modes.sigma)
+    assert ref.size == ours.size
+    assert_allclose(ours, ref, rtol=0, atol=1e-6 * scale)
