@@ -662,7 +662,7 @@ def test_cli_sweep_interrupted_keeps_the_chunks_done(
 
 
 def test_progress_bar_only_on_a_terminal() -> None:
-    from bearingless.cli import _ProgressBar
+    from bearingless._cli_sweep import _ProgressBar
 
     class Terminal(io.StringIO):
         def isatty(self) -> bool:
