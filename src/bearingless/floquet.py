@@ -61,7 +61,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import BearinglessError, ConvergenceError
-from .modes import Modes, modes_from_eigenvectors, state_matrix
+from .modes import Modes, finite_eigenpairs, modes_from_eigenvectors, state_matrix
 
 __all__ = [
     "FloquetResult",
@@ -621,12 +621,7 @@ def _hill_representatives(
     n = samples.shape[2]
     if mixed:
         A = np.block([[np.zeros((size, size)), np.eye(size)], [-M0, -M1]])
-        B = scipy.linalg.block_diag(np.eye(size), M2)
-        (alpha, beta), vec = scipy.linalg.eig(A, B, homogeneous_eigvals=True)
-        bound = 1e12 * max(float(np.abs(A).max()), 1.0) / max(float(np.abs(B).max()), 1e-300)
-        finite = np.abs(beta) * bound > np.abs(alpha)
-        lam = alpha[finite] / beta[finite]
-        vec = vec[:, finite]
+        lam, vec = finite_eigenpairs(A, scipy.linalg.block_diag(np.eye(size), M2))
     else:
         A = np.block(
             [

@@ -33,6 +33,7 @@ from .errors import BearinglessError
 __all__ = [
     "Mode",
     "Modes",
+    "finite_eigenpairs",
     "first_order_form",
     "first_order_modes",
     "mixed_order_form",
@@ -561,6 +562,27 @@ def mixed_order_form(
     return A, E, displacement
 
 
+def finite_eigenpairs(A: FloatArray, E: FloatArray) -> tuple[ComplexArray, ComplexArray]:
+    """Return the finite eigenvalues and eigenvectors of the pencil ``E x' = A x``.
+
+    Parameters
+    ----------
+    A, E
+        ``N x N`` real matrices; ``E`` may be singular.
+
+    Returns
+    -------
+    s, V
+        Eigenvalues and eigenvector columns, those with ``|alpha| < 1e12 |beta|
+        max|A| / max|E|`` in QZ's homogeneous form ``s = alpha / beta`` (LAPACK
+        ``dggev``); the others, from the null space of ``E``, are infinite.
+    """
+    (alpha, beta), V = scipy.linalg.eig(A, E, homogeneous_eigvals=True)
+    bound = 1e12 * max(float(np.abs(A).max()), 1.0) / max(float(np.abs(E).max()), 1e-300)
+    finite = np.abs(beta) * bound > np.abs(alpha)
+    return alpha[finite] / beta[finite], V[:, finite]
+
+
 def mixed_order_modes(
     M: ArrayLike,
     C: ArrayLike,
@@ -600,13 +622,8 @@ def mixed_order_modes(
     a vanishing ``beta`` (infinite, from a singular ``C_ff``) are dropped.
     """
     A, E, disp = mixed_order_form(M, C, K, first_order)
-    w_ab, V = scipy.linalg.eig(A, E, homogeneous_eigvals=True)
-    alpha, beta = w_ab[0], w_ab[1]
-    scale = max(float(np.abs(A).max()), 1.0) / max(float(np.abs(E).max()), 1e-300)
-    finite = np.abs(beta) * 1e12 * scale > np.abs(alpha)
-    s = np.zeros(alpha.shape, dtype=np.complex128)
-    s[finite] = alpha[finite] / beta[finite]
-    keep = np.flatnonzero(finite & (s.imag >= 0.0))
+    s, V = finite_eigenpairs(A, E)
+    keep = np.flatnonzero(s.imag >= 0.0)
     return modes_from_eigenvectors(
         s[keep],
         V[np.ix_(disp, keep)],

@@ -216,8 +216,7 @@ def _assign(
 ) -> _Step:
     M = mac(a, b, mass)
     sa, sb = a.eigenvalues, b.eigenvalues
-    scale = np.maximum(np.maximum(np.abs(sa)[:, None], np.abs(sb)[None, :]), 1e-300)
-    cost = 1.0 - M + eigenvalue_weight * np.abs(sa[:, None] - sb[None, :]) / scale
+    cost = _cost(M, sa, sb, eigenvalue_weight)
     rows, cols = scipy.optimize.linear_sum_assignment(cost)
     target = np.full(len(a), -1, dtype=np.intp)
     target[rows] = cols
@@ -246,12 +245,17 @@ def _assign(
     )
 
 
+def _cost(
+    M: FloatArray, sa: NDArray[np.complex128], sb: NDArray[np.complex128], weight: float
+) -> FloatArray:
+    """Return the assignment cost ``1 - MAC + kappa |s_i - s_j| / max(|s_i|, |s_j|)``."""
+    scale = np.maximum(np.maximum(np.abs(sa)[:, None], np.abs(sb)[None, :]), 1e-300)
+    return np.asarray(1.0 - M + weight * np.abs(sa[:, None] - sb[None, :]) / scale)
+
+
 def _self_cost(a: Modes, mass: ArrayLike | None, eigenvalue_weight: float) -> FloatArray:
     """Return the assignment cost between the modes of one point (zero on the diagonal)."""
-    s = a.eigenvalues
-    scale = np.maximum(np.maximum(np.abs(s)[:, None], np.abs(s)[None, :]), 1e-300)
-    out = 1.0 - mac(a, a, mass) + eigenvalue_weight * np.abs(s[:, None] - s[None, :]) / scale
-    return np.asarray(out, dtype=np.float64)
+    return _cost(mac(a, a, mass), a.eigenvalues, a.eigenvalues, eigenvalue_weight)
 
 
 def _swapped(
