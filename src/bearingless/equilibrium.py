@@ -420,14 +420,16 @@ def solve_equilibrium(
         lam_fixed = float(np.sign(c_t) * np.sqrt(abs(c_t) / 2.0))
         solve_inflow = False
     n_unknown = 8 if solve_inflow else 7
+    # a guess on the same branch: same model, same kind of target, another value
+    branch = guess is not None and guess.key == rotor.key and guess.target[0] == kind
     if guess is None:
         x = _initial_guess(rotor, target)
         fb_guess: FlexbeamSolution | None = None
     else:
         x = np.concatenate([guess.q, [guess.control_input, guess.inflow_ratio]])
         fb_guess = guess.flexbeam
-        if guess.key == rotor.key and guess.target[0] == kind:
-            # Same model, another target value: predictor along the branch, second order
+        if branch:
+            # Predictor along the branch, second order
             # when the guess carries the change of its tangent from its own neighbour.
             step = value - guess.target[1]
             predicted = (guess.tangent + 0.5 * step * guess.curvature) * step
@@ -536,7 +538,8 @@ def solve_equilibrium(
     if not (np.all(np.isfinite(tangent)) and np.all(np.isfinite(inflow_tangent))):
         tangent[:], inflow_tangent[:] = 0.0, 0.0  # no predictor from a singular point
     curvature = np.zeros(8)
-    if guess is not None and guess.key == rotor.key and guess.target[0] == kind:
+    if branch:
+        assert guess is not None
         step = value - guess.target[1]
         if step != 0.0 and np.any(guess.tangent):
             curvature = (tangent - guess.tangent) / step

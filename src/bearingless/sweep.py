@@ -381,15 +381,20 @@ def _run_chunk(chunk: _Chunk) -> _ChunkResult:
         return _ChunkResult(out, steps)
 
 
+def _configured(cfg: Config, settings: Mapping[str, Any]) -> Config:
+    """Return ``cfg`` with the varied and linked values of one point set."""
+    for key, value in settings.items():
+        cfg = replace_key(cfg, key, value)
+    return cfg
+
+
 def _run_points(chunk: _Chunk) -> list[PointResult]:
     solved: dict[int, StabilityResult] = {}
     out: list[PointResult] = []
     for k, settings, parent in chunk.points:
         speed = math.nan
         try:
-            cfg = chunk.cfg
-            for key, value in settings.items():
-                cfg = replace_key(cfg, key, value)
+            cfg = _configured(chunk.cfg, settings)
             speed = cfg.rotor_speed
             res = analyze(cfg, guess=solved.get(parent))
         except NotImplementedAnalysisError:
@@ -490,10 +495,7 @@ def _run_refinement(task: _Refinement) -> list[Modes] | None:
     with _single_threaded_blas():
         for settings in task.settings:
             try:
-                cfg = task.cfg
-                for key, value in settings.items():
-                    cfg = replace_key(cfg, key, value)
-                got.append(analyze(cfg).modes)
+                got.append(analyze(_configured(task.cfg, settings)).modes)
             except NotImplementedAnalysisError:
                 raise
             except BearinglessError:  # no refinement where an intermediate point fails
@@ -715,13 +717,8 @@ def _load_kernels(plan: _Plan, index: int) -> None:
     (0.2 s); done before the fork it is paid once instead of once per process (the
     result is discarded: the chunk that holds the point analyses it again).
     """
-    try:
-        cfg = plan.cfg
-        for key, value in plan.settings(index).items():
-            cfg = replace_key(cfg, key, value)
-        analyze(cfg)
-    except BearinglessError:  # the point's own chunk records the failure
-        pass
+    with contextlib.suppress(BearinglessError):  # the point's own chunk records it
+        analyze(_configured(plan.cfg, plan.settings(index)))
 
 
 def _check_resume(plan: _Plan, resume: SweepResult) -> None:
