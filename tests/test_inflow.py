@@ -194,7 +194,10 @@ def test_uncorrected_apparent_mass_changes_nu_0_only() -> None:
 
 
 def test_inflow_field_is_the_fixed_frame_gradient() -> None:
-    """The rotating-axes gradient reproduces nu_c x + nu_s y at any blade azimuth."""
+    """The rotating-axes gradient reproduces nu_c x + nu_s y at any blade azimuth.
+
+    A rotation of the plane, exact: 1e-14 is round-off of a few products of O(1) numbers.
+    """
     rng = np.random.default_rng(3)
     nu = rng.normal(size=3)
     psi = rng.uniform(0.0, 2.0 * np.pi, 5)
@@ -281,7 +284,8 @@ def test_coupled_dynamic_inflow_modes_and_blocks() -> None:
     """Three inflow eigenvalues, in the collective and cyclic blocks.
 
     nu_0 is real; nu_c, nu_s form a pair turned by the rotor; the differential modes
-    do not see the inflow.
+    do not see the inflow: their block is the frozen model's, solved alone, so they
+    agree to round-off (1e-10 relative leaves the QZ and assembly order a margin).
     """
     from bearingless.coupled import coupled_modes
 
