@@ -67,7 +67,9 @@ def best(fn: Callable[[], object], repeat: int) -> float:
     return min(times)
 
 
-def per_point(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
+def per_point(
+    preset: str, key: str, values: np.ndarray, repeat: int, link: dict[str, str] | None = None
+) -> None:
     cfg = load_config(preset)
     try:
         analyze(cfg)  # JIT caches loaded, first-call overheads paid
@@ -75,19 +77,23 @@ def per_point(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
         print(f"{preset:<22} not implemented: {error}")
         return
 
-    def bare() -> None:  # analyze alone, each point from its neighbour
+    def bare() -> None:  # analyze alone, each point from its neighbour (no extrapolation)
         guess = None
         for v in values:
-            guess = analyze(replace_key(cfg, key, float(v)), guess=guess)
+            point = replace_key(cfg, key, float(v))
+            for linked in link or {}:
+                point = replace_key(point, linked, float(v))
+            guess = analyze(point, guess=guess)
 
     n = values.size
     t_bare = best(bare, repeat)
-    t_sweep = best(lambda: sweep(cfg, {key: values}), repeat)
-    result = sweep(cfg, {key: values})
+    t_sweep = best(lambda: sweep(cfg, {key: values}, link=link), repeat)
+    result = sweep(cfg, {key: values}, link=link)
     iterations = statistics.mean(int(i) for i in result.iterations if i > 0)
     refined = sum(len(t.refined) for t in result.tracking)
+    swept = key if not link else f"{key} (+ {', '.join(link)})"
     print(
-        f"{preset:<22} {n:>4} points  analyze {1e3 * t_bare / n:6.2f} ms/point  "
+        f"{preset:<22} {swept}, {n:>4} points  analyze {1e3 * t_bare / n:6.2f} ms/point  "
         f"sweep {1e3 * t_sweep / n:6.2f} ms/point (tracking, {refined} refined steps, "
         f"chunk cold starts)  {iterations:.1f} Newton iterations/point"
     )
@@ -198,6 +204,10 @@ def main() -> None:
     if not args.parallel_only:
         per_point("nominal", pitch, np.linspace(0.0, 0.3, 121), args.repeat)
         per_point("case-III-T", pitch, np.linspace(0.0, 0.3, 121), args.repeat)
+        # keys that change the model: the start extrapolated from the previous points
+        per_point("nominal", "flexbeam.precone", np.linspace(0.0, 0.05, 61), args.repeat)
+        fig5 = {"flexbeam.pitch": pitch}
+        per_point("nominal", pitch, np.linspace(0.0, 0.3, 121), args.repeat, link=fig5)
         per_point("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
         per_point(
             "ground-resonance-IIB", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat

@@ -37,6 +37,8 @@ from bearingless.sweepio import read_sweep
 class _Equilibrium:
     iterations: int
     residual: float
+    key: bytes = b"fake"  # one model: the sweep starts each point from its neighbour
+    target: tuple[str, float] = ("pitch", 0.0)
 
 
 @dataclass

@@ -143,7 +143,7 @@ def hub_fixed_modes(rotor: RotorModel, system: LinearSystem) -> Modes:
     )
 
 
-def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResult:
+def analyze(cfg: Any, *, guess: StabilityResult | Equilibrium | None = None) -> StabilityResult:
     """Run the stability analysis selected by ``cfg.analysis.case``.
 
     Parameters
@@ -151,8 +151,9 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
     cfg
         A validated :class:`bearingless.config.Config`.
     guess
-        The result at a neighbouring configuration: its equilibrium starts the Newton
-        iteration (continuation in a sweep).
+        The result at a neighbouring configuration, or its equilibrium, or a start
+        predicted from several (:func:`bearingless.equilibrium.extrapolate`): it starts
+        the Newton iteration (continuation in a sweep).
 
     Returns
     -------
@@ -168,7 +169,7 @@ def analyze(cfg: Any, *, guess: StabilityResult | None = None) -> StabilityResul
         When the equilibrium does not converge.
     """
     case = cfg.analysis.case
-    previous = None if guess is None else guess.equilibrium
+    previous = guess.equilibrium if isinstance(guess, StabilityResult) else guess
     if case == "hub_fixed":
         rotor = RotorModel.from_config(cfg)
         eq = solve_equilibrium(rotor, guess=previous)

@@ -33,6 +33,13 @@ between the two, :math:`\kappa = (t - t_g)/(v - v_g)`, adds the second-order ter
 :math:`\tfrac12\kappa (v - v_g)^2`: in a sweep the first residual is then of third order
 and a warm point needs 2 Newton iterations instead of 3 (``tests/test_hub_fixed.py``).
 
+A sweep of a key that changes the model itself (the rotor speed, a built-in angle, a
+stiffness: another :attr:`RotorModel.key`) has no such tangent. There the start is
+extrapolated along the sweep line from the previous two or three equilibria
+(:func:`extrapolate`): Lagrange's polynomial through them, evaluated at the new point's
+distance along the line, is exact for a state quadratic in that distance, so the first
+residual is again of third order in the step (``tests/test_equilibrium_predictor.py``).
+
 The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) angle of the
 [H79] sequence of the blade frame in hub axes, :math:`C_{hub,blade} = R_3 R_2 R_1(\theta_{0.75})`
 (the twist is zero at 0.75 R); for small elastic angles it is the paper's
@@ -43,11 +50,13 @@ from __future__ import annotations
 
 import hashlib
 import logging
-from dataclasses import dataclass, field
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ._blade_kernel import KernelConstants, evaluate, pack
 from .aero import aerodynamic_loads, momentum_inflow_residual, rotor_thrust
@@ -73,6 +82,7 @@ __all__ = [
     "RotorModel",
     "blade_loads",
     "blade_loads_reference",
+    "extrapolate",
     "solve_equilibrium",
 ]
 
@@ -393,8 +403,9 @@ def solve_equilibrium(
     guess
         A neighbouring equilibrium to start from (continuation in a sweep). Solved for
         the same model (:attr:`RotorModel.key`) and target kind, its tangent predicts
-        the solution at the new target value to first order; otherwise Newton starts
-        at the guess itself.
+        the solution at the new target value to first (with its ``curvature``:
+        second) order; otherwise Newton starts at the guess itself (which may be a
+        predicted state, from :func:`extrapolate`).
 
     Returns
     -------
@@ -558,6 +569,64 @@ def solve_equilibrium(
         inflow_tangent=inflow_tangent,
         key=rotor.key,
         curvature=curvature,
+    )
+
+
+def extrapolate(history: Sequence[Equilibrium], distances: ArrayLike) -> Equilibrium:
+    r"""Return the predicted start of the next point of a sweep line from the points before.
+
+    Lagrange's polynomial through the states :math:`x_i = (q, c, \lambda)_i` at
+    distances :math:`s_i` before the new point along the line, evaluated at the new
+    point :math:`s = 0`: :math:`x_0 = \sum_i x_i \prod_{j \ne i} s_j / (s_j - s_i)`.
+    Exact when the state is a polynomial of degree ``len(history) - 1`` in ``s``; with
+    three points the error of a smooth branch is of third order in the step. The change
+    from the nearest point is limited like a Newton step (tip rotations at most 0.2 rad).
+
+    Parameters
+    ----------
+    history
+        Converged equilibria, the nearest first (one, two or three).
+    distances
+        Their distances from the new point along the sweep line, increasing and
+        positive (any unit: only their ratios matter).
+
+    Returns
+    -------
+    Equilibrium
+        A guess for :func:`solve_equilibrium`, not a solution: only ``q``,
+        ``control_input``, ``inflow_ratio`` (predicted) and ``flexbeam`` (that of the
+        nearest point, which starts the flexbeam solve) are meaningful. Its ``key`` is
+        empty, so the solve starts at it as it is, and ``iterations`` is 0 and
+        ``residual`` NaN.
+
+    Raises
+    ------
+    ValueError
+        When the lengths differ, or the distances are not increasing and positive.
+    """
+    s = np.asarray(distances, dtype=float)
+    if len(history) != s.size or not 1 <= s.size <= 3:
+        raise ValueError(f"extrapolate: 1 to 3 equilibria and as many distances, not {s.size}")
+    if not (s[0] > 0.0 and np.all(np.diff(s) > 0.0) and np.all(np.isfinite(s))):
+        raise ValueError(f"extrapolate: distances {s.tolist()} must increase from above 0")
+    states = np.array([np.r_[e.q, e.control_input, e.inflow_ratio] for e in history])
+    weights = np.array(
+        [math.prod(s[j] / (s[j] - s[i]) for j in range(s.size) if j != i) for i in range(s.size)]
+    )
+    change = weights @ states - states[0]
+    x = states[0] + _limit_rotation(change) * change
+    zero = np.zeros(8)
+    return replace(
+        history[0],
+        q=x[:6],
+        control_input=float(x[6]),
+        inflow_ratio=float(x[7]),
+        iterations=0,
+        residual=math.nan,
+        tangent=zero,
+        inflow_tangent=zero,
+        key=b"",
+        curvature=zero,
     )
 
 

@@ -53,6 +53,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import itertools
+import logging
 import math
 import numbers
 import time
@@ -69,7 +70,8 @@ from ._sweep_workers import _Workers
 from ._validate import Integer, check_keys
 from .analysis import StabilityResult, analyze
 from .config import SECTIONS, Config, config_to_dict, replace_key
-from .errors import BearinglessError, ConfigError, NotImplementedAnalysisError
+from .equilibrium import Equilibrium, extrapolate
+from .errors import BearinglessError, ConfigError, ConvergenceError, NotImplementedAnalysisError
 from .modes import Modes
 from .sweepresult import (
     MAX_PER_REV,
@@ -95,6 +97,8 @@ __all__ = [
     "describe_key",
     "sweep",
 ]
+
+logger = logging.getLogger(__name__)
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -304,13 +308,25 @@ class _Chunk:
     cfg: Config
     points: tuple[tuple[int, dict[str, Any], int], ...]
     row_length: int = 0  #: points per row (0: one row), for the tracking steps
+    #: per point, the varied values scaled to [0, 1] over their axes: distances along a
+    #: line of continuation, for the predictor (:func:`_start`)
+    positions: tuple[tuple[float, ...], ...] = ()
 
     @classmethod
     def of(cls, plan: _Plan, start: int, stop: int) -> _Chunk:
+        scale = [(min(a), (max(a) - min(a)) or 1.0) for a in plan.axes]
+        positions = tuple(
+            tuple(
+                (float(v) - lo) / span
+                for v, (lo, span) in zip(plan.varied(k).values(), scale, strict=True)
+            )
+            for k in range(start, stop)
+        )
         return cls(
             plan.cfg,
             tuple((k, plan.settings(k), plan.parent(k, start)) for k in range(start, stop)),
             plan.row_length,
+            positions,
         )
 
 
@@ -388,6 +404,39 @@ def _configured(cfg: Config, settings: Mapping[str, Any]) -> Config:
     return cfg
 
 
+def _start(chunk: _Chunk, k: int, solved: Mapping[int, StabilityResult]) -> Any:
+    """Return the start of point ``k``: None (cold), a neighbour's result, or a prediction.
+
+    The neighbour (the point's parent) when the parents before it are not converged or
+    not on one line with it, or when the parent and its own parent share the model
+    (:attr:`~bearingless.equilibrium.RotorModel.key`) and the kind of trim target: then
+    the sweep moves the target only and the equilibrium's exact tangent predicts better.
+    Otherwise the start extrapolated from up to three parents along their line
+    (:func:`bearingless.equilibrium.extrapolate`), distances measured in the scaled
+    varied values (``docs/sweeps.md``, "Continuation").
+    """
+    first = chunk.points[0][0]
+    parent_of = {i: p for i, _, p in chunk.points}
+    chain = [k]
+    while len(chain) < 4 and (p := parent_of.get(chain[-1], -1)) in solved:
+        if len(chain) > 1 and chain[-2] - chain[-1] != chain[-1] - p:
+            break  # the chain turns (from a row to the previous row): not one line
+        chain.append(p)
+    if len(chain) == 1:
+        return None
+    nearest = solved[chain[1]]
+    if len(chain) == 2:
+        return nearest
+    eqs = [solved[i].equilibrium for i in chain[1:]]
+    if eqs[0].key == eqs[1].key and eqs[0].target[0] == eqs[1].target[0]:
+        return nearest
+    where = [np.array(chunk.positions[i - first]) for i in chain]
+    distances = np.cumsum([float(np.linalg.norm(b - a)) for a, b in itertools.pairwise(where)])
+    if not (distances[0] > 0.0 and np.all(np.diff(distances) > 0.0)):
+        return nearest  # a value repeated: nothing to extrapolate along
+    return extrapolate(eqs, distances)
+
+
 def _run_points(chunk: _Chunk) -> list[PointResult]:
     solved: dict[int, StabilityResult] = {}
     out: list[PointResult] = []
@@ -396,7 +445,15 @@ def _run_points(chunk: _Chunk) -> list[PointResult]:
         try:
             cfg = _configured(chunk.cfg, settings)
             speed = cfg.rotor_speed
-            res = analyze(cfg, guess=solved.get(parent))
+            start = _start(chunk, k, solved)
+            try:
+                res = analyze(cfg, guess=start)
+            except ConvergenceError:
+                if not isinstance(start, Equilibrium):
+                    raise
+                # the prediction left the branch's basin: start from the neighbour
+                logger.debug("point %d: extrapolated start failed, retried from %d", k, parent)
+                res = analyze(cfg, guess=solved[parent])
         except NotImplementedAnalysisError:
             raise
         except BearinglessError as error:
