@@ -465,7 +465,7 @@ def test_dask_local_cluster_equals_the_serial_run_bitwise(processes: bool) -> No
             processes=processes,
             protocol="tcp",  # over the loopback interface, in both modes
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address=":0",
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
@@ -685,7 +685,7 @@ def test_cli_sweep_on_a_dask_scheduler_equals_the_serial_run(
     distributed = pytest.importorskip("distributed", reason="the 'dask' extra is not installed")
     out = tmp_path / "s.json"
     with distributed.LocalCluster(
-        n_workers=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+        n_workers=1, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=":0"
     ) as cluster:
         status, _, err = _run(
             capsys,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import doctest
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pytest
@@ -103,7 +104,11 @@ def test_veering_pair_keeps_its_branch_and_exchanges_shape() -> None:
 
     fine = np.linspace(1.0, 3.0, 81)
     tr = track([modes_at(p) for p in fine], fine)
-    low = tr.labels.index("a")
+    low = int(np.argmin(tr.omega[0]))
+    # each branch is "a" on one side of the veering and "b" on the other: named by the
+    # label of its 41 points of 81, the lower branch "b" (it is "b" from p = 2 on)
+    assert tr.labels[low] == "b"
+    assert tr.labels[1 - low] == "a"
     assert tr.swaps == ()
     assert tr.ambiguous == ()
     assert np.all(tr.omega[:, low] < tr.omega[:, 1 - low]), "the lower branch stays lower"
@@ -243,3 +248,26 @@ def test_coleman_coalescence_is_tracked_through_the_instability() -> None:
 def test_errors_are_named(call: Callable[[], object], match: str) -> None:
     with pytest.raises(BearinglessError, match=match):
         call()
+
+
+def test_tracks_are_named_by_their_majority_label_once_each() -> None:
+    """Names: the label at the most points; ties by first occurrence; each label once."""
+    from types import SimpleNamespace
+
+    from bearingless.tracking import _names
+
+    def at(*labels: str) -> Any:
+        return SimpleNamespace(labels=labels)
+
+    order = np.array([[0, 1, 2]] * 4, dtype=np.intp)
+    # track 0: a, b, b, b; track 1: b, a, a, c; track 2: c, c, c, a
+    sweep = [at("a", "b", "c"), at("b", "a", "c"), at("b", "a", "c"), at("b", "c", "a")]
+    assert _names(order, sweep) == ["b", "a", "c"]  # the first label of track 0 is "a"
+    # a tie of counts goes to the track that carries the label first
+    sweep = [at("x", "y", "y"), at("x", "y", "y"), at("y", "x", "y"), at("y", "x", "x")]
+    # track 2 is "y" at 3 points: it takes "y" first; track 0 then takes "x" (2 points,
+    # from point 0), and track 1, whose labels are both taken, is numbered
+    assert _names(order, sweep) == ["x", "y (2)", "y"]
+    # absent points (-1) do not count
+    order = np.array([[0, -1], [0, 1], [0, 1]], dtype=np.intp)
+    assert _names(order, [at("p"), at("p", "q"), at("q", "p")]) == ["p", "q"]

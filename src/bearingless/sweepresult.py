@@ -78,7 +78,8 @@ class Track:
     Attributes
     ----------
     label
-        Label of the mode at the first point of the track.
+        Name of the track: the label the mode carries at the most points (a label
+        changes where the mode couples with another), unique within its row.
     line
         Row of the sweep (0 for a 1-D sweep).
     points
@@ -331,8 +332,8 @@ class SweepResult:
         ----------
         label
             A mode label (``"flap"``, ``"regressing lag"``): the track of that name
-            (its label at its first point, as tables and legends show it); else the
-            track carrying the label at the most points, or, failing that, a numbered
+            (its majority label, as tables and legends show it); else the track
+            carrying the label at the most points, or, failing that, a numbered
             variant of it (``"torsion 2"`` for ``"torsion"``).
         dof
             A coordinate (``"zeta"``, matching ``zeta_1c`` ...): the track with the

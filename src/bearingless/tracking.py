@@ -76,7 +76,7 @@ class Tracking:
         Shape ``(n_points, n_tracks)``: ``s = -sigma + i omega`` [1/s] of each track,
         NaN where absent.
     labels
-        Label of each track at its first point.
+        Name of each track: the label it carries at the most points (:func:`_names`).
     mac
         Shape ``(n_points - 1, n_tracks)``: MAC of the assignment across step ``p``
         (through the refined points, the smallest), NaN where absent.
@@ -487,6 +487,7 @@ def track(
                 labels.append(b.labels[j])
 
     order = np.array(columns, dtype=np.intp).T
+    labels = _names(order, sweep)
     eig = np.full(order.shape, np.nan + 0j)
     for p, modes in enumerate(sweep):
         present = order[p] >= 0
@@ -502,6 +503,44 @@ def track(
         swaps=tuple(swaps),
         refined=tuple(refined),
     )
+
+
+def _names(order: NDArray[np.intp], sweep: Sequence[Modes]) -> list[str]:
+    """Name each track by the label it carries at the most points, one name per track.
+
+    A mode's label is that of its largest participation at one point, so a track
+    through a coupling changes label (the regressing lag is "body pitch 2" where it
+    couples with the body). Its name is its majority label: the (track, label) pairs
+    are taken in order of count (then of the point where the track first carries the
+    label, then of the track), each label named once. A track whose labels are all
+    taken keeps its most common one numbered ``"flap (2)"``, the next free number.
+    """
+    counts: list[dict[str, tuple[int, int]]] = []
+    for t in range(order.shape[1]):
+        seen: dict[str, tuple[int, int]] = {}
+        for p in np.flatnonzero(order[:, t] >= 0).tolist():
+            label = sweep[p].labels[order[p, t]]
+            n, first = seen.get(label, (0, p))
+            seen[label] = (n + 1, first)
+        counts.append(seen)
+    pairs = sorted(
+        (-n, first, t, label) for t, seen in enumerate(counts) for label, (n, first) in seen.items()
+    )
+    names: list[str | None] = [None] * len(counts)
+    taken: set[str] = set()
+    for _, _, t, label in pairs:
+        if names[t] is None and label not in taken:
+            names[t] = label
+            taken.add(label)
+    for t, name in enumerate(names):
+        if name is None:
+            best = min(counts[t], key=lambda x: (-counts[t][x][0], counts[t][x][1]))
+            k = 2
+            while f"{best} ({k})" in taken:
+                k += 1
+            names[t] = f"{best} ({k})"
+            taken.add(f"{best} ({k})")
+    return [str(n) for n in names]
 
 
 def _frozen(a: NDArray[Any]) -> NDArray[Any]:
