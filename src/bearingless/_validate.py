@@ -7,7 +7,8 @@ that names the key path, the value with its unit and what is allowed::
 
     flexbeam.length = -0.5 m: must be > 0
 
-Rules are attached to the dataclass fields of :mod:`bearingless.config` through
+Rules are attached to the dataclass fields of the configuration sections
+(:mod:`bearingless._config_sections`, re-exported by :mod:`bearingless.config`) through
 :func:`key`, so the unit and the allowed range of a key are written once, next to its
 definition, and reused by the error messages, ``bearingless show`` and the tests.
 Everything here is private to the package.
