@@ -92,7 +92,7 @@ def select_mode(result: SweepResult, mode: str) -> Track:
     A label names a mode by its dominant coordinate at one point, and where modes
     couple (the lag mode gains torsion with pitch, the regressing lag mode coalesces
     with a body mode) it changes along the track. So a mode is chosen by its content
-    where the sweep starts (:math:`	heta_{0.75} = 0`, :math:`ar\Omega = 0.5`), and
+    where the sweep starts (:math:`\theta_{0.75} = 0`, :math:`\bar\Omega = 0.5`), and
     followed from there by the tracking:
 
     * rotating frame: the track with the largest participation of the coordinate
