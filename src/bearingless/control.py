@@ -237,7 +237,7 @@ def lag_damper_loads(control: ControlModel, pose: BladePose, q: Array, qd: Array
     -----
     The damper acts on the lead angle alone: its generalized force is
     :math:`-K_{ld}\zeta - C_{ld}\dot\zeta` on ``zeta`` and zero on ``beta`` and ``theta``, so
-    the spring is exactly conservative (potential :math:`	frac12 K_{ld}\zeta^2`). For
+    the spring is exactly conservative (potential :math:`\tfrac12 K_{ld}\zeta^2`). For
     small flap it is the torque :math:`-(K_{ld}\zeta + C_{ld}\dot\zeta)\, n_3`.
     """
     torque = -(control.lag_stiffness * q[:, 3] + control.lag_damping * qd[:, 3])
