@@ -134,3 +134,23 @@ def test_examples_in_docstrings_run(module_name: str) -> None:
         f"{result.failed} of {result.attempted} examples fail: "
         f"pytest --doctest-modules {module.__file__}"
     )
+
+
+ALL_MODULES = sorted(
+    info.name for info in pkgutil.walk_packages(bearingless.__path__, "bearingless.")
+)
+
+
+@pytest.mark.parametrize("name", ["bearingless", *ALL_MODULES])
+def test_no_docstring_holds_a_control_character(name: str) -> None:
+    r"""A backslash lost in a non-raw string: ``"\theta"`` is a tab and "heta"."""
+    module = importlib.import_module(name)
+    texts = [module.__doc__ or ""]
+    for _, obj in inspect.getmembers(module):
+        if getattr(obj, "__module__", None) == name:
+            texts.append(obj.__doc__ or "")  # not inspect.getdoc: it expands tabs
+            for _, member in inspect.getmembers(obj):
+                if callable(member) or isinstance(member, property):
+                    texts.append(getattr(member, "__doc__", None) or "")
+    bad = [t for t in texts if re.search(r"[\x07\x08\x0b\x0c\t]", t)]
+    assert not bad, [re.search(r".{0,30}[\x07\x08\x0b\x0c\t].{0,30}", t).group() for t in bad]
