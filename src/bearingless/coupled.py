@@ -67,7 +67,7 @@ from .inflow import (
 from .linearize import LinearSystem
 from .modes import Modes, mixed_order_modes, second_order_modes
 from .multiblade import (
-    azimuth_variation,
+    fixed_frame_variation,
     multiblade_names,
     to_fixed_frame,
     whirl_index,
@@ -328,17 +328,16 @@ def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSy
     Omega = model.rotor.blade.rotor_speed
     nb = model.n_fixed
 
-    cache = dict(
-        zip(_CHECK_AZIMUTHS, rotating_frame_systems(model, eq, _CHECK_AZIMUTHS), strict=True)
-    )
-
-    def rotating(psi: float) -> tuple[Array, Array, Array]:
-        return cache[psi]
-
     # Two azimuths, one of them irrational in the blade spacing, reveal any azimuth
-    # dependence of trigonometric polynomials of degree <= 2 (tests check seven).
-    variation = azimuth_variation(rotating, Omega, len(BLADE_DOFS), nb, psi=_CHECK_AZIMUTHS)
-    M, C, K = to_fixed_frame(*rotating(0.0), 0.0, Omega, len(BLADE_DOFS), nb)
+    # dependence of trigonometric polynomials of degree <= 2 (tests check seven);
+    # the first, psi = 0, gives the system.
+    rotating = rotating_frame_systems(model, eq, _CHECK_AZIMUTHS)
+    fixed = [
+        to_fixed_frame(*r, psi, Omega, len(BLADE_DOFS), nb)
+        for r, psi in zip(rotating, _CHECK_AZIMUTHS, strict=True)
+    ]
+    variation = fixed_frame_variation(fixed)
+    M, C, K = fixed[0]
     dofs = multiblade_names(BLADE_DOFS, model.b) + model.body.dofs + model.inflow_dofs
     system = LinearSystem(
         M=M,
@@ -349,7 +348,7 @@ def fixed_frame_system(model: RotorBodyModel, eq: Equilibrium) -> tuple[LinearSy
         rotor_speed=Omega,
         first_order=model.inflow_dofs,
     )
-    return system, variation, rotating(0.0)[0]
+    return system, variation, rotating[0][0]
 
 
 def _weights(model: RotorBodyModel, M_rot: Array, dofs: tuple[str, ...]) -> Array:

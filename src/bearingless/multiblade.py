@@ -45,6 +45,7 @@ __all__ = [
     "azimuth_variation",
     "constant_fixed_frame",
     "fixed_frame_observer",
+    "fixed_frame_variation",
     "fixed_frame_weights",
     "harmonic_blocks",
     "inverse_multiblade_matrix",
@@ -484,13 +485,31 @@ def azimuth_variation(
     ratio of the largest to the smallest entry scale.
     """
     samples = DEFAULT_AZIMUTHS if psi is None else np.asarray(psi, dtype=np.float64).ravel()
-    ref: SystemMatrices | None = None
-    worst = 0.0
-    for p in samples.tolist():
-        fixed = to_fixed_frame(*rotating_system(p), p, Omega, n_blade_dof, n_body)
-        if ref is None:
-            ref = fixed
-            continue
+    return fixed_frame_variation(
+        [
+            to_fixed_frame(*rotating_system(p), p, Omega, n_blade_dof, n_body)
+            for p in samples.tolist()
+        ]
+    )
+
+
+def fixed_frame_variation(samples: Sequence[SystemMatrices]) -> float:
+    """Return how much fixed-frame matrices sampled at several azimuths differ [-].
+
+    Parameters
+    ----------
+    samples
+        ``(M_F, C_F, K_F)`` at each sample azimuth (:func:`to_fixed_frame`), the
+        reference first.
+
+    Returns
+    -------
+    float
+        ``max_k max_X ||X_k - X_0||_max / ||X_0||_max`` (:func:`azimuth_variation`,
+        which samples and transforms the rotating-frame matrices itself).
+    """
+    ref, worst = samples[0], 0.0
+    for fixed in samples[1:]:
         for a, r in zip(fixed, ref, strict=True):
             scale = float(np.max(np.abs(r), initial=0.0))
             diff = float(np.max(np.abs(a - r), initial=0.0))
