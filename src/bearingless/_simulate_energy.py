@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ._simulate_model import SimulationModel, solve_flexbeams, t_matrix
+from ._simulate_flexbeams import solve_flexbeams, t_matrix
+from ._simulate_system import SimulationModel
 from .blade import blade_pose
 from .equilibrium import RotorModel
 from .errors import BearinglessError
@@ -19,7 +20,7 @@ from .flexbeam import FlexbeamSolution
 from .frames import cross
 
 if TYPE_CHECKING:
-    from .simulate import Simulation
+    from ._simulate_result import Simulation
 
 __all__ = ["flexbeam_strain_energy", "jacobi_integral"]
 

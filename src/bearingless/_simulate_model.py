@@ -1,7 +1,10 @@
-r"""The simulated rotor: its model and its exact nonlinear residual, batched.
+r"""The exact nonlinear residual of the simulated rotor, batched.
 
 Private to :mod:`bearingless.simulate` (which documents the equations and re-exports
-the public names). The residual is that of :func:`bearingless.coupled.equations_of_motion`
+the public names); the simulated system and its state are those of
+:mod:`bearingless._simulate_system`, the flexbeam loads those of
+:mod:`bearingless._simulate_flexbeams` (both re-exported here). The residual is that of
+:func:`bearingless.coupled.equations_of_motion`
 -- blade ``k``: :math:`T_k^T (L_{b,k} - L_{fb,k})`; body: the virtual work of the blades'
 external loads plus the body's own inertia, weight, landing gear and anti-torque --
 evaluated for a batch of rows at once so that complex-step derivatives along many
@@ -17,28 +20,22 @@ nonlinear hover Pitt-Peters equations (:func:`inflow_residual`), whose states
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .blade import BLADE_DOFS, ROTATION, TRANSLATION, HubMotion
-from .coupled import RotorBodyModel, hub_motion, steady_torque, trim_target
-from .equilibrium import Equilibrium, RotorModel, blade_loads, solve_equilibrium
-from .errors import NotImplementedAnalysisError
-from .flexbeam import FlexbeamSolution, solve_tip_pose, tip_stiffness
-from .frames import (
-    angular_velocity_matrix,
-    cross,
-    rotation_from_angles,
-    vector_from_rotation,
-)
-from .fuselage import BodyModel, BodyMotion, body_loads, body_motion
-from .inflow import INFLOW_DOFS, InflowModel, inflow_field, rotor_loading
-from .multiblade import rotating_names
+from ._simulate_flexbeams import FLEXBEAM_TOL as FLEXBEAM_TOL
+from ._simulate_flexbeams import Flexbeams, flexbeams_at_pose, solve_flexbeams, t_matrix
+from ._simulate_system import SimulationModel, State, make_state, simulation_model
+from .blade import HubMotion
+from .coupled import hub_motion
+from .equilibrium import RotorModel, blade_loads
+from .flexbeam import FlexbeamSolution
+from .frames import cross
+from .fuselage import BodyMotion, body_loads, body_motion
+from .inflow import inflow_field, rotor_loading
 
 __all__ = [
     "Flexbeams",
@@ -62,136 +59,8 @@ Array = NDArray[Any]
 
 _H = 1e-30  # complex step: derivatives exact to round-off
 _E3 = np.array([0.0, 0.0, 1.0])
-#: Flexbeam solve tolerance (nondimensional tip residual), as in ``equations_of_motion``.
-FLEXBEAM_TOL = 1e-13
 #: Coordinate kinds of a blade and of the body.
 _BLADE_KINDS = ("q", "qd", "qdd")
-
-
-@dataclass(frozen=True, slots=True)
-class SimulationModel:
-    """The simulated blades and body, and the equilibrium they start from."""
-
-    rotors: tuple[RotorModel, ...]  #: per simulated blade (own control and damper)
-    numbers: tuple[int, ...]  #: blade numbers 1..b of the simulated blades
-    azimuths: Array  #: azimuth of each simulated blade from blade 1 [rad]
-    blades: int  #: b, blades of the rotor [-]
-    body: BodyModel  #: body with its active coordinates (none for the hub-fixed blade)
-    equilibrium: Equilibrium  #: hover equilibrium: blade state, control input, inflow
-    steady_torque: float  #: rotor torque reacted in the body [N m]
-    case: str  #: ``analysis.case``
-    inflow: InflowModel  #: the inflow model ("frozen" or "dynamic")
-
-    @property
-    def rotor(self) -> RotorModel:
-        """The nominal rotor model (blade 1's, with the working lag damper)."""
-        return self.rotors[0]
-
-    @property
-    def rotor_speed(self) -> float:
-        """Omega [rad/s]."""
-        return float(self.rotors[0].blade.rotor_speed)
-
-    @property
-    def n_blades(self) -> int:
-        """Number of simulated blades (1 for the hub-fixed blade, else ``b``)."""
-        return len(self.rotors)
-
-    @property
-    def body_dofs(self) -> tuple[str, ...]:
-        """Active body coordinates."""
-        return self.body.dofs
-
-    @property
-    def dofs(self) -> tuple[str, ...]:
-        """Rotating-frame coordinate names: ``zeta[1]`` ... per blade, then the body."""
-        if self.n_blades == 1:
-            return BLADE_DOFS + self.body_dofs
-        return rotating_names(BLADE_DOFS, self.n_blades) + self.body_dofs
-
-    @property
-    def size(self) -> int:
-        """Number of second-order coordinates ``6 n_blades + n_body``."""
-        return 6 * self.n_blades + len(self.body_dofs)
-
-    @property
-    def inflow_active(self) -> Array:
-        """Indices into ``(nu_0, nu_c, nu_s)`` of the inflow states simulated.
-
-        None for frozen inflow; ``nu_0`` alone for the hub-fixed blade (one of ``b``
-        moving collectively, as in :func:`bearingless.inflow.hub_fixed_inflow`); all
-        three for the coupled rotor.
-        """
-        if not self.inflow.has_states:
-            return np.zeros(0, dtype=np.intp)
-        return np.arange(1 if self.n_blades == 1 else 3, dtype=np.intp)
-
-    @property
-    def inflow_dofs(self) -> tuple[str, ...]:
-        """Names of the simulated inflow states (first order, fixed frame)."""
-        return tuple(INFLOW_DOFS[i] for i in self.inflow_active)
-
-
-def simulation_model(cfg: Any, equilibrium: Equilibrium | None = None) -> SimulationModel:
-    """Return the simulation model of configuration ``cfg``.
-
-    Parameters
-    ----------
-    cfg
-        A validated :class:`bearingless.config.Config`; ``analysis.case`` selects the
-        hub-fixed blade (one blade, no body) or the coupled rotor-body system (all
-        ``b`` blades, ``lag_damper.inoperative`` blades without damper).
-    equilibrium
-        The hover equilibrium (e.g. ``analyze(cfg).equilibrium``); solved here when
-        ``None``, with the target of :func:`bearingless.analysis.analyze`.
-
-    Returns
-    -------
-    SimulationModel
-        Blades, body, equilibrium and inflow model.
-
-    Raises
-    ------
-    NotImplementedAnalysisError
-        For ``aero.inflow = "quasi_static"`` or dynamic inflow without apparent mass:
-        algebraic inflow states, which the integrator of ODEs does not carry.
-    """
-    rb = RotorBodyModel.from_config(cfg)
-    if rb.inflow.kind == "quasi_static" or (
-        rb.inflow.has_states and np.min(rb.inflow.apparent_mass) <= 0.0
-    ):
-        raise NotImplementedAnalysisError(
-            f"simulate: aero.inflow = {cfg.aero.inflow!r} with apparent masses "
-            f"{rb.inflow.apparent_mass.tolist()}: inflow without apparent mass (algebraic "
-            'inflow states) is not simulated; use aero.inflow = "dynamic" with '
-            'aero.apparent_mass = "pitt_peters", or "momentum" (frozen inflow)'
-        )
-    hub_fixed = cfg.analysis.case == "hub_fixed"
-    if equilibrium is None:
-        target = None if hub_fixed else trim_target(cfg)
-        equilibrium = solve_equilibrium(rb.rotor, target)
-    b = rb.b
-    if hub_fixed:
-        rotors: tuple[RotorModel, ...] = (rb.rotor,)
-        numbers: tuple[int, ...] = (1,)
-        body = dataclasses.replace(
-            rb.body, dofs=(), gear_stiffness=np.zeros(4), gear_damping=np.zeros(4)
-        )
-    else:
-        rotors, numbers, body = rb.blades, tuple(range(1, b + 1)), rb.body
-    azimuths = 2.0 * np.pi * (np.asarray(numbers) - 1.0) / b
-    model = SimulationModel(
-        rotors=rotors,
-        numbers=numbers,
-        azimuths=azimuths,
-        blades=b,
-        body=body,
-        equilibrium=equilibrium,
-        steady_torque=0.0,
-        case=cfg.analysis.case,
-        inflow=rb.inflow,
-    )
-    return dataclasses.replace(model, steady_torque=_steady_torque(model))
 
 
 # --------------------------------------------------------------------------- loads
@@ -203,11 +72,6 @@ def _hub(
     """Return the body motion, the hub motion in each row's blade frame, R3 and V."""
     motion, hub, R, V = hub_motion(model.body, model.rotor_speed, psi_k, z, zd, zdd)
     return motion, hub, R, V
-
-
-def _steady_torque(model: SimulationModel) -> float:
-    """Return the steady torque of the ``b`` blades about the shaft [N m]."""
-    return steady_torque(model.rotor, model.body, model.blades, model.equilibrium)
 
 
 def _rows(
@@ -260,23 +124,6 @@ def _body_rows(model: SimulationModel, z: Array, zd: Array, zdd: Array) -> Array
     Q = body_loads(model.body, motion, z, zd)
     torque = np.array([0.0, 0.0, -model.steady_torque])
     return np.asarray(Q + np.einsum("nij,i->nj", motion.W, torque))
-
-
-def _zeros3() -> Array:
-    return np.zeros(3)
-
-
-@dataclass(frozen=True, slots=True)
-class State:
-    """One instantaneous state: blade (nb, 6), all four body coordinates, inflow (3,)."""
-
-    q: Array
-    qd: Array
-    qdd: Array
-    z: Array
-    zd: Array
-    zdd: Array
-    nu: Array = dataclasses.field(default_factory=_zeros3)  #: (nu_0, nu_c, nu_s) [-]
 
 
 def momentum_loading(model: SimulationModel, nu: Array) -> tuple[Array, Array]:
@@ -423,36 +270,6 @@ def derivatives(
     return r, D
 
 
-def t_matrix(q: Array) -> Array:
-    """Return ``T = diag(I, H)``: coordinate rates to ``(dr_P, dphi)`` (6, 6)."""
-    T = np.eye(6)
-    T[3:, 3:] = angular_velocity_matrix(*q[ROTATION])
-    return T
-
-
-def make_state(
-    model: SimulationModel,
-    q: Array,
-    qd: Array,
-    z: Array | None,
-    zd: Array | None,
-    qdd: Array | None = None,
-    zdd: Array | None = None,
-    nu: Array | None = None,
-) -> State:
-    nb = model.n_blades
-    zeros4 = np.zeros(4)
-
-    def blade(x: Array | None) -> Array:
-        return np.zeros((nb, 6)) if x is None else np.asarray(x, dtype=float).reshape(nb, 6)
-
-    def body(x: Array | None) -> Array:
-        return zeros4.copy() if x is None else np.asarray(x, dtype=float).reshape(4)
-
-    nu3 = np.zeros(3) if nu is None else np.asarray(nu, dtype=float).reshape(3)
-    return State(blade(q), blade(qd), blade(qdd), body(z), body(zd), body(zdd), nu3)
-
-
 def inflow_residual(model: SimulationModel, loading: Array, nu: Array, nud: Array) -> Array:
     r"""Return the residual of the nonlinear hover Pitt-Peters equations [N m].
 
@@ -486,58 +303,6 @@ def inflow_residual(model: SimulationModel, loading: Array, nu: Array, nud: Arra
     g, _ = momentum_loading(model, np.asarray(nu, dtype=float))
     nud_a = np.asarray(nud, dtype=float)[a]
     return np.asarray(loading - g - nud_a / inflow_rate_factor(model))
-
-
-@dataclass(frozen=True, slots=True)
-class Flexbeams:
-    """The flexbeam solutions of all simulated blades at one pose, and their loads."""
-
-    solutions: tuple[FlexbeamSolution, ...]
-    loads: Array  #: (nb, 6) (F, M) of each blade on its flexbeam at the requested pose
-    stiffness: Array  #: (nb, 6, 6) exact tip stiffness
-
-
-def flexbeams_at_pose(
-    model: SimulationModel, q: Array, solutions: Sequence[FlexbeamSolution]
-) -> Flexbeams:
-    """Return the loads at the poses ``q`` from solutions at (nearly) those poses.
-
-    A converged solution holds the tip within the solver tolerance of the pose, not at
-    it; the tangent carries its loads the rest of the way, ``L + K e`` with ``e`` the
-    pose error (error ``O(e^2)``, round-off). Without it the loads would jitter at the
-    tolerance with the warm start, and the integrator's Newton iteration, which needs a
-    smooth right-hand side, with them.
-    """
-    loads = np.empty((len(solutions), 6))
-    stiffness = np.empty((len(solutions), 6, 6))
-    for k, fb in enumerate(solutions):
-        K = tip_stiffness(fb)
-        C = rotation_from_angles(*q[k, ROTATION])
-        phi = vector_from_rotation(C @ fb.tip_rotation.T)
-        e = np.r_[q[k, TRANSLATION] - fb.tip_displacement, phi]
-        loads[k] = np.r_[fb.tip_force, fb.tip_moment] + K @ e
-        stiffness[k] = K
-    return Flexbeams(tuple(solutions), loads, stiffness)
-
-
-def solve_flexbeams(
-    model: SimulationModel, q: Array, guesses: Sequence[FlexbeamSolution | None]
-) -> Flexbeams:
-    """Return each blade's flexbeam equilibrium at its tip pose (warm-started)."""
-    cfg = model.rotor.cfg
-    solutions = tuple(
-        solve_tip_pose(
-            rotor.flexbeam,
-            q[k, TRANSLATION],
-            rotation_from_angles(*q[k, ROTATION]),
-            guess=guesses[k],
-            steps=cfg.solver.flexbeam_steps,
-            tol=FLEXBEAM_TOL,
-            max_iter=cfg.solver.max_iterations,
-        )
-        for k, rotor in enumerate(model.rotors)
-    )
-    return flexbeams_at_pose(model, q, solutions)
 
 
 def _given_or_solved(

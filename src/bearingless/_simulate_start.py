@@ -14,14 +14,9 @@ import numpy as np
 import scipy.integrate
 from numpy.typing import NDArray
 
-from ._simulate_model import (
-    SimulationModel,
-    State,
-    derivatives,
-    flexbeams_at_pose,
-    inflow_rate_factor,
-    momentum_loading,
-)
+from ._simulate_flexbeams import flexbeams_at_pose
+from ._simulate_model import derivatives, inflow_rate_factor, momentum_loading
+from ._simulate_system import SimulationModel, State
 from .blade import BLADE_DOFS
 from .errors import ConvergenceError
 from .fuselage import BODY_DOFS
