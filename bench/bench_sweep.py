@@ -11,7 +11,10 @@ Prints, for each measurement, the best of ``N`` repeats (default 3; on a shared 
 the best is the least disturbed). The parallel comparisons time ``jobs=1`` and
 ``jobs=2`` back to back in each repeat, so that a change of load hits both, and report
 the CPU time that other processes used meanwhile (from ``/proc/stat``; a fair repeat
-has about 0), the ratio of each repeat, their median and the ratio of the best times.
+has about 0), the ratio of each repeat, their median and the ratio of the best times,
+and, as the ceiling, the ratio that the two halves of the sweep reach when run at once
+as independent serial sweeps in two processes (this VM's two vCPUs do not always give
+two processes the speed of one: ``_halves``).
 The timed ``jobs=2`` runs include starting the worker processes; the command-line ones
 are whole processes (``python -m bearingless sweep ...``), interpreter start included,
 and also report the sweep's own time as the command prints it.
@@ -32,6 +35,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from bearingless.analysis import analyze
 from bearingless.config import load_config, replace_key
@@ -112,8 +116,35 @@ def _ratios(rows: list[tuple[float, float]], repeat: int) -> str:
     )
 
 
+def _halves(cfg: object, key: str, values: np.ndarray) -> float:
+    """Wall time of the sweep's two halves run at once as independent serial sweeps [s].
+
+    Two forked processes, each a ``jobs=1`` sweep of half the values, sharing nothing:
+    the speed-up this machine gives this work at this moment (the ceiling of a
+    ``jobs=2`` run, which also shares out the chunks, returns their results and tracks
+    the whole row). On this VM two independent processes sometimes run at the speed of
+    one each and sometimes take up to 1.7 times as long (measured with a pure-Python
+    loop), so the ceiling is measured in every repeat, next to the runs it bounds.
+    """
+    context = multiprocessing.get_context("fork")
+    half = values.size // 2
+    # BLAS limited before the fork, as a jobs=2 sweep does (after it, OpenBLAS restarts
+    # its threads, which spin for tens of milliseconds)
+    with threadpool_limits(limits=1, user_api="blas"):
+        t0 = time.perf_counter()
+        workers = [
+            context.Process(target=sweep, args=(cfg, {key: part}))
+            for part in (values[:half], values[half:])
+        ]
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
+        return time.perf_counter() - t0
+
+
 def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
-    """Time jobs=1 and jobs=2 back to back: wall and CPU time, workers included."""
+    """Time jobs=1, jobs=2 and the two independent halves back to back."""
     cfg = load_config(preset)
     try:
         analyze(cfg)
@@ -121,7 +152,7 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
         print(f"{preset:<22} not implemented: {error}")
         return
     vary = {key: values}
-    rows = []
+    rows, ceilings = [], []
     for _ in range(repeat):
         b0, c0, t0 = machine_busy(), own_cpu(), time.perf_counter()
         serial = sweep(cfg, vary, jobs=1)
@@ -132,6 +163,8 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
         # the OpenBLAS threads restarted when jobs=2 restores the BLAS limit spin for
         # about 0.1 s each (0.19 s of CPU): let them go idle before the next timing
         time.sleep(_SETTLE_SECONDS)
+        ceiling = (t1 - t0) / _halves(cfg, key, values)
+        ceilings.append(ceiling)
         rows.append((t1 - t0, t2 - t1))
         same = all(
             (p.modes is None and q.modes is None)
@@ -145,9 +178,15 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
             f"{preset:<22} {values.size:>5} points ({refined} refined steps): "
             f"jobs 1 {t1 - t0:6.2f} s (CPU {c1 - c0:5.2f} s, others {other[0]:5.2f}), "
             f"jobs 2 {t2 - t1:6.2f} s (CPU {c2 - c1:5.2f} s, others {other[1]:5.2f}), "
-            f"ratio {(t1 - t0) / (t2 - t1):4.2f}x, bitwise equal: {same}"
+            f"ratio {(t1 - t0) / (t2 - t1):4.2f}x (two independent halves {ceiling:4.2f}x), "
+            f"bitwise equal: {same}"
         )
     print(f"{'':<22} {_ratios(rows, repeat)}")
+    efficiency = statistics.median((a / b) / c for (a, b), c in zip(rows, ceilings, strict=True))
+    print(
+        f"{'':<22} two independent halves: median {statistics.median(ceilings):.2f}x; "
+        f"jobs 2 reaches a median {efficiency:.0%} of it"
+    )
 
 
 def command_line(preset: str, vary: str, repeat: int) -> None:

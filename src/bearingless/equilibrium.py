@@ -49,6 +49,7 @@ The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) an
 from __future__ import annotations
 
 import hashlib
+import itertools
 import logging
 import math
 from collections.abc import Sequence
@@ -604,16 +605,17 @@ def extrapolate(history: Sequence[Equilibrium], distances: ArrayLike) -> Equilib
     ValueError
         When the lengths differ, or the distances are not increasing and positive.
     """
-    s = np.asarray(distances, dtype=float)
-    if len(history) != s.size or not 1 <= s.size <= 3:
-        raise ValueError(f"extrapolate: 1 to 3 equilibria and as many distances, not {s.size}")
-    if not (s[0] > 0.0 and np.all(np.diff(s) > 0.0) and np.all(np.isfinite(s))):
-        raise ValueError(f"extrapolate: distances {s.tolist()} must increase from above 0")
-    states = np.array([np.r_[e.q, e.control_input, e.inflow_ratio] for e in history])
-    weights = np.array(
-        [math.prod(s[j] / (s[j] - s[i]) for j in range(s.size) if j != i) for i in range(s.size)]
-    )
-    change = weights @ states - states[0]
+    s = [float(d) for d in np.asarray(distances, dtype=float).ravel()]
+    n = len(s)
+    if len(history) != n or not 1 <= n <= 3:
+        raise ValueError(f"extrapolate: 1 to 3 equilibria and as many distances, not {n}")
+    if not (s[0] > 0.0 and all(b > a for a, b in itertools.pairwise(s)) and math.isfinite(s[-1])):
+        raise ValueError(f"extrapolate: distances {s} must increase from above 0")
+    states = np.empty((n, 8))
+    for row, e in zip(states, history, strict=True):
+        row[:6], row[6], row[7] = e.q, e.control_input, e.inflow_ratio
+    weights = [math.prod(s[j] / (s[j] - s[i]) for j in range(n) if j != i) for i in range(n)]
+    change = np.asarray(weights) @ states - states[0]
     x = states[0] + _limit_rotation(change) * change
     zero = np.zeros(8)
     return replace(

@@ -416,9 +416,8 @@ def _start(chunk: _Chunk, k: int, solved: Mapping[int, StabilityResult]) -> Any:
     varied values (``docs/sweeps.md``, "Continuation").
     """
     first = chunk.points[0][0]
-    parent_of = {i: p for i, _, p in chunk.points}
     chain = [k]
-    while len(chain) < 4 and (p := parent_of.get(chain[-1], -1)) in solved:
+    while len(chain) < 4 and (p := chunk.points[chain[-1] - first][2]) in solved:
         if len(chain) > 1 and chain[-2] - chain[-1] != chain[-1] - p:
             break  # the chain turns (from a row to the previous row): not one line
         chain.append(p)
@@ -430,11 +429,13 @@ def _start(chunk: _Chunk, k: int, solved: Mapping[int, StabilityResult]) -> Any:
     eqs = [solved[i].equilibrium for i in chain[1:]]
     if eqs[0].key == eqs[1].key and eqs[0].target[0] == eqs[1].target[0]:
         return nearest
-    where = [np.array(chunk.positions[i - first]) for i in chain]
-    distances = np.cumsum([float(np.linalg.norm(b - a)) for a, b in itertools.pairwise(where)])
-    if not (distances[0] > 0.0 and np.all(np.diff(distances) > 0.0)):
+    steps = [
+        math.dist(chunk.positions[a - first], chunk.positions[b - first])
+        for a, b in itertools.pairwise(chain)
+    ]
+    if min(steps) <= 0.0:
         return nearest  # a value repeated: nothing to extrapolate along
-    return extrapolate(eqs, distances)
+    return extrapolate(eqs, list(itertools.accumulate(steps)))
 
 
 def _run_points(chunk: _Chunk) -> list[PointResult]:
