@@ -491,6 +491,37 @@ def test_warm_pose_from_another_flexbeam_is_only_a_start() -> None:
     assert_allclose(warm.tip_moment, cold.tip_moment, atol=1e-11)
 
 
+def test_warm_pose_from_other_built_in_angles_is_the_turned_neighbour(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A massless beam turned with its root: the turned solution is the solution.
+
+    Oracle: the cold solve of the beam with other built-in angles at the turned pose
+    ``(R u, R C R^T)``, ``R = C_hub_root' C_hub_root^T``, gives the turned loads ``R F,
+    R M`` and stiffness ``diag(R, R) K diag(R, R)^T`` (both solves to 1e-14 on loads of
+    EA l = 1e3 times the positions: 1e-11). From the unturned neighbour the warm solve
+    then starts at the solution: no Newton iteration, one integration with the
+    sensitivities (for K) and at most one of the state.
+    """
+    base = solve_tip_loads(PROPS_3D, F_3D, M_3D, tol=1e-14)
+    turned = replace(PROPS_3D, precone=0.07, prelag=-0.01, pitch=0.15)
+    R = turned.C_hub_root @ PROPS_3D.C_hub_root.T
+    assert np.max(np.abs(R - np.eye(3))) > 0.03
+    u, C = R @ base.tip_displacement, R @ base.tip_rotation @ R.T
+    cold = solve_tip_pose(turned, u, C, tol=1e-14)
+    assert_allclose(cold.tip_force, R @ base.tip_force, atol=1e-11)
+    assert_allclose(cold.tip_moment, R @ base.tip_moment, atol=1e-11)
+    T = np.kron(np.eye(2), R)
+    K = T @ tip_stiffness(base) @ T.T
+    assert scaled_error(tip_stiffness(cold), K) < 1e-9
+    count = count_integrations(monkeypatch)
+    warm = solve_tip_pose(turned, u, C, guess=base, tol=1e-14)
+    assert count[0] == 1
+    assert count[1] <= 1
+    assert_allclose(warm.tip_force, cold.tip_force, atol=1e-11)
+    assert_allclose(warm.tip_moment, cold.tip_moment, atol=1e-11)
+
+
 def test_warm_pose_in_tension_is_newton_from_the_neighbour(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

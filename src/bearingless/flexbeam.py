@@ -262,6 +262,8 @@ def solve_tip_pose(
     """
     check_guess(guess)
     g = grid(props, steps)
+    if guess is not None and not np.array_equal(guess.rotations[0], g.C0):
+        guess = _rotated(guess, g.C0 @ guess.rotations[0].T)
     u = vec3("displacement", displacement, "m")
     C = np.asarray(rotation, dtype=float)
     if C.shape != (3, 3) or not (np.abs(C.T @ C - _EYE3) <= _ORTHONORMAL).all():
@@ -378,6 +380,35 @@ _ORTHONORMAL = 1e-9 + 1e-5 * _EYE3
 def _max_angle(C: Array) -> float:
     """Return the largest component of the rotation vector of ``C`` [rad]."""
     return float(np.max(np.abs(log_rotation(C))))
+
+
+def _rotated(solution: FlexbeamSolution, R: Array) -> FlexbeamSolution:
+    r"""Return ``solution`` turned rigidly by the hub-frame rotation ``R``.
+
+    A massless beam's equilibrium turned with its root is an equilibrium of the turned
+    beam: every vector ``v -> R v``, every rotation ``C_hub_x -> R C_hub_x``, the
+    elastic tip rotation ``C -> R C R^T`` and the tip stiffness ``K -> \mathrm{diag}(R,
+    R)\, K\, \mathrm{diag}(R, R)^T``. The guess of a beam whose built-in angles
+    (:math:`eta_f, \zeta_f, 	heta_f`) differ from this one's, turned by ``R =
+    C_{hub,root} C_{hub,root,g}^T``, is then exact for this beam if nothing else differs:
+    a sweep of a built-in angle warm-starts each pose solve as a sweep of the pitch does.
+    """
+    T = np.zeros((6, 6))
+    T[0:3, 0:3] = T[3:6, 3:6] = R
+    K = solution.stiffness
+    return replace(
+        solution,
+        tip_force=R @ solution.tip_force,
+        tip_moment=R @ solution.tip_moment,
+        tip_displacement=R @ solution.tip_displacement,
+        tip_rotation=R @ solution.tip_rotation @ R.T,
+        root_force=R @ solution.root_force,
+        root_moment=R @ solution.root_moment,
+        positions=solution.positions @ R.T,
+        rotations=R @ solution.rotations,
+        internal_moments=solution.internal_moments @ R.T,
+        stiffness=None if K is None else T @ K @ T.T,
+    )
 
 
 def _from_neighbour(
