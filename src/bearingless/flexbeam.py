@@ -389,7 +389,7 @@ def _rotated(solution: FlexbeamSolution, R: Array) -> FlexbeamSolution:
     beam: every vector ``v -> R v``, every rotation ``C_hub_x -> R C_hub_x``, the
     elastic tip rotation ``C -> R C R^T`` and the tip stiffness ``K -> \mathrm{diag}(R,
     R)\, K\, \mathrm{diag}(R, R)^T``. The guess of a beam whose built-in angles
-    (:math:`eta_f, \zeta_f, 	heta_f`) differ from this one's, turned by ``R =
+    (:math:`\beta_f, \zeta_f, \theta_f`) differ from this one's, turned by ``R =
     C_{hub,root} C_{hub,root,g}^T``, is then exact for this beam if nothing else differs:
     a sweep of a built-in angle warm-starts each pose solve as a sweep of the pitch does.
     """
