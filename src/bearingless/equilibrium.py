@@ -44,11 +44,14 @@ The blade pitch :math:`\theta_{0.75}` is defined exactly as the pitch (third) an
 [H79] sequence of the blade frame in hub axes, :math:`C_{hub,blade} = R_3 R_2 R_1(\theta_{0.75})`
 (the twist is zero at 0.75 R); for small elastic angles it is the paper's
 :math:`\theta_f + \theta_b + \theta`.
+
+The rotor model (:class:`RotorModel`) and the blade loads (:func:`blade_loads`,
+:func:`blade_loads_reference`) are implemented in :mod:`bearingless._equilibrium_model`
+and re-exported here.
 """
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import logging
 import math
@@ -59,22 +62,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._blade_kernel import KernelConstants, evaluate, pack
-from .aero import aerodynamic_loads, momentum_inflow_residual, rotor_thrust
-from .blade import (
-    BLADE_DOFS,
-    ROTATION,
-    TRANSLATION,
-    BladeModel,
-    BladePose,
-    HubMotion,
-    blade_pose,
-    hover_hub,
-    inertia_gravity_loads,
-)
-from .control import ControlModel, control_loads, lag_damper_loads
+from ._equilibrium_model import BladeLoads, RotorModel, blade_loads, blade_loads_reference
+from .aero import momentum_inflow_residual, rotor_thrust
+from .blade import BLADE_DOFS, ROTATION, TRANSLATION, BladePose
 from .errors import ConvergenceError
-from .flexbeam import FlexbeamProperties, FlexbeamSolution, solve_tip_pose, tip_stiffness
+from .flexbeam import FlexbeamSolution, solve_tip_pose, tip_stiffness
 from .frames import rotation_from_angles
 
 __all__ = [
@@ -94,219 +86,6 @@ _COMPLEX_STEP = 1e-30
 #: Complex-step perturbations of the unknowns x = (q, c, lambda), one batch row each.
 _STEPS = 1j * _COMPLEX_STEP * np.eye(8)
 _ZERO_RATES = np.zeros((8, 6), dtype=complex)
-
-
-@dataclass(frozen=True, slots=True)
-class RotorModel:
-    """Everything the stage functions need of one configuration, built once.
-
-    ``kernel`` and ``key`` are derived from the other fields on construction (also by
-    :func:`dataclasses.replace`), never passed.
-    """
-
-    cfg: Any  #: the validated configuration it was built from
-    blade: BladeModel  #: geometry, mass properties and airloads quadrature
-    control: ControlModel  #: pitch-control system and lag damper
-    flexbeam: FlexbeamProperties  #: the flexbeam
-    #: blade and control constants packed for the compiled blade loads
-    kernel: KernelConstants = field(init=False, repr=False, compare=False)
-    #: fingerprint of everything but the trim target that the equilibrium depends on
-    key: bytes = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "kernel", pack(self.blade, self.control))
-        # The loads depend on the model through the packed constants only; the
-        # equilibrium also on the flexbeam, b (thrust), the inflow model and the solver.
-        cfg = self.cfg
-        settings = (cfg.aero.inflow, cfg.solver, cfg.rotor.nominal_speed)
-        key = _fingerprint(self.kernel, self.blade.blades, self.flexbeam, settings)
-        object.__setattr__(self, "key", key)
-
-    @classmethod
-    def from_config(cls, cfg: Any) -> RotorModel:
-        """Return the rotor model of ``cfg``.
-
-        Parameters
-        ----------
-        cfg
-            A validated :class:`bearingless.config.Config`.
-
-        Returns
-        -------
-        RotorModel
-            Blade, control and flexbeam models.
-        """
-        blade = BladeModel.from_config(cfg)
-        return cls(
-            cfg=cfg,
-            blade=blade,
-            control=ControlModel.from_config(cfg, blade),
-            flexbeam=FlexbeamProperties.from_config(cfg),
-        )
-
-    @property
-    def inflow_is_solved(self) -> bool:
-        """Whether the inflow ratio is an unknown of the equilibrium (momentum theory)."""
-        inflow = self.cfg.aero.inflow
-        return isinstance(inflow, str) and self.blade.air_density > 0.0
-
-    def fixed_inflow_ratio(self) -> float:
-        """Return the inflow ratio when it is not solved for.
-
-        Returns
-        -------
-        float
-            ``aero.inflow`` when it is a number; 0 for momentum theory in vacuum [-].
-        """
-        inflow = self.cfg.aero.inflow
-        if isinstance(inflow, str):
-            # "momentum", "quasi_static" and "dynamic" share the steady momentum inflow;
-            # they differ in the perturbation (bearingless.inflow).
-            return 0.0
-        return float(inflow)
-
-
-def _fingerprint(kernel: KernelConstants, *others: Any) -> bytes:
-    """Return a digest of the packed blade and control constants and the ``repr`` of others."""
-    h = hashlib.blake2b(digest_size=16)
-    for array in (kernel.blade, kernel.control, kernel.stations, kernel.hover):
-        h.update(array.tobytes())
-    h.update(repr((kernel.system, *others)).encode())
-    return h.digest()
-
-
-@dataclass(frozen=True, slots=True)
-class BladeLoads:
-    """Blade-side loads on a batch of blade states (hub components, about ``P``)."""
-
-    force: Array  #: (n, 3) [N]
-    moment: Array  #: (n, 3) [N m]
-    aero_force: Array  #: (n, 3) [N], the aerodynamic part of ``force``
-    aero_moment: Array  #: (n, 3) [N m], the aerodynamic part of ``moment`` (about ``P``)
-    external_force: Array  #: (n, 3) [N], inertia + gravity + aerodynamics (no hub attachment)
-    external_moment: Array  #: (n, 3) [N m], the same, about ``P``
-    pose: BladePose  #: the blade poses the loads were evaluated at
-
-
-def blade_loads(
-    rotor: RotorModel,
-    q: Array,
-    qd: Array,
-    qdd: Array,
-    control_input: Array | float,
-    inflow_ratio: Array | float,
-    hub: HubMotion | None = None,
-    inflow_gradient: Array | None = None,
-) -> BladeLoads:
-    """Return all loads on the blades except the flexbeam's, for a batch of states.
-
-    The compiled evaluation (:mod:`bearingless._blade_kernel`) of
-    :func:`blade_loads_reference`, equal to it to round-off.
-
-    Parameters
-    ----------
-    rotor
-        The rotor model.
-    q, qd, qdd
-        Blade coordinates, rates and accelerations, shape (n, 6) [m, rad, /s, /s^2];
-        real or complex.
-    control_input
-        Control input ``c`` (see :mod:`bearingless.control`; in case I the blade
-        built-in pitch ``theta_b`` [rad]), shape ``()`` or ``(n,)``.
-    inflow_ratio
-        Induced inflow ratio at the shaft axis [-], shape ``()`` or ``(n,)``.
-    hub
-        Hub-frame motion; ``None`` for a hub fixed in space.
-    inflow_gradient
-        Linear inflow gradient ``(g1, g2)`` [-] (:mod:`bearingless.aero`), shape (2,) or
-        (n, 2); ``None`` for uniform inflow.
-
-    Returns
-    -------
-    BladeLoads
-        Inertia + gravity + aerodynamic + control + lag-damper force and moment; float64
-        or complex128 arrays (complex when any input is).
-    """
-    v, m = evaluate(rotor.kernel, q, qd, qdd, control_input, inflow_ratio, hub, inflow_gradient)
-    pose = BladePose(
-        tip=v[6],
-        tip_velocity=v[7],
-        tip_acceleration=v[8],
-        C_el=m[0],
-        C_hub_tip=m[1],
-        C_hub_blade=m[2],
-        omega_rel=v[9],
-        alpha_rel=v[10],
-        H=m[3],
-    )
-    return BladeLoads(
-        force=v[0],
-        moment=v[1],
-        aero_force=v[2],
-        aero_moment=v[3],
-        external_force=v[4],
-        external_moment=v[5],
-        pose=pose,
-    )
-
-
-def blade_loads_reference(
-    rotor: RotorModel,
-    q: Array,
-    qd: Array,
-    qdd: Array,
-    control_input: Array | float,
-    inflow_ratio: Array | float,
-    hub: HubMotion | None = None,
-    inflow_gradient: Array | None = None,
-) -> BladeLoads:
-    """Return :func:`blade_loads` by whole-batch numpy operations: the readable reference.
-
-    Parameters
-    ----------
-    rotor
-        The rotor model.
-    q, qd, qdd
-        Blade coordinates, rates and accelerations, shape (n, 6) [m, rad, /s, /s^2].
-    control_input
-        Control input ``c``, shape ``()`` or ``(n,)``.
-    inflow_ratio
-        Induced inflow ratio at the shaft axis [-], shape ``()`` or ``(n,)``.
-    hub
-        Hub-frame motion; ``None`` for a hub fixed in space.
-    inflow_gradient
-        Linear inflow gradient ``(g1, g2)`` [-], shape (2,) or (n, 2); ``None`` for zero.
-
-    Returns
-    -------
-    BladeLoads
-        Inertia + gravity + aerodynamic + control + lag-damper force and moment.
-
-    Notes
-    -----
-    The sum of :func:`bearingless.blade.inertia_gravity_loads`,
-    :func:`bearingless.aero.aerodynamic_loads`, :func:`bearingless.control.control_loads`
-    and :func:`bearingless.control.lag_damper_loads` at the pose of
-    :func:`bearingless.blade.blade_pose`.
-    """
-    model = rotor.blade
-    hub = hover_hub(model) if hub is None else hub
-    blade_pitch = control_input if rotor.control.system == "none" else None
-    pose = blade_pose(model, q, qd, qdd, blade_pitch)
-    F, M = inertia_gravity_loads(model, pose, hub)
-    Fa, Ma = aerodynamic_loads(model, pose, hub, inflow_ratio, inflow_gradient)
-    Fc, Mc = control_loads(model, rotor.control, pose, control_input)
-    M_ld = lag_damper_loads(rotor.control, pose, q, qd)
-    F_ext, M_ext = F + Fa, M + Ma
-    return BladeLoads(
-        force=F_ext + Fc,
-        moment=M_ext + Mc + M_ld,
-        aero_force=Fa,
-        aero_moment=Ma,
-        external_force=F_ext,
-        external_moment=M_ext,
-        pose=pose,
-    )
 
 
 def pitch_075(pose: BladePose) -> Array:
