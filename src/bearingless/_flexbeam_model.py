@@ -1,231 +1,41 @@
-"""Flexbeam data: properties, the integration grid, the solution, the shooting state.
+"""Flexbeam shooting state and its drivers: Newton, chord steps, load continuation.
 
-The public names are re-exported by :mod:`bearingless.flexbeam`, which documents the
-conventions; this module holds the data structures the solvers share.
+:class:`Shooting` holds the multiple-shooting unknowns on one grid and drives the
+compiled residuals and Jacobians of :mod:`bearingless._flexbeam_shooting`: damped
+Newton, chord steps with a neighbour's Jacobian, the exact tip stiffness by the implicit
+function theorem, and the solution (``docs/theory.md`` §4.2, "Multiple shooting" and
+"Newton, continuation, cold poses"; §4.5). With it: the segments laid on a grid
+(:func:`segment_nodes`, :data:`KL_PER_SEGMENT`), the load :func:`continuation` and the
+input checks the solvers share. The data it works on is re-exported here from
+:mod:`bearingless._flexbeam_properties`, :mod:`bearingless._flexbeam_grid` and
+:mod:`bearingless._flexbeam_result`; the public names are re-exported by
+:mod:`bearingless.flexbeam`, which documents the conventions.
 """
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _flexbeam_kernel as _k
 from . import _flexbeam_shooting as _s
-from .errors import ConfigError, ConvergenceError
-from .frames import rotation_from_angles, vector_from_rotation
+from ._flexbeam_grid import Grid as Grid
+from ._flexbeam_grid import grid as grid
+from ._flexbeam_properties import FlexbeamProperties as FlexbeamProperties
+from ._flexbeam_properties import FlexbeamSection as FlexbeamSection
+from ._flexbeam_properties import require_positive as require_positive
+from ._flexbeam_result import FlexbeamSolution as FlexbeamSolution
+from ._flexbeam_result import readonly as readonly
+from .errors import ConvergenceError
+from .frames import vector_from_rotation
 
 Array = NDArray[np.float64]
 
 #: Runge-Kutta tableau used along the flexbeam (chosen by measurement, docs/performance.md).
 TABLEAU = _k.RK8
-
-
-def require_positive(key: str, value: float, unit: str) -> float:
-    """Return ``value`` as a float, or raise :class:`ConfigError` naming ``key``."""
-    v = float(value)
-    if not (np.isfinite(v) and v > 0.0):
-        raise ConfigError(f"{key} = {value!r} {unit}: must be a finite number > 0")
-    return v
-
-
-@dataclass(frozen=True, slots=True, kw_only=True)
-class FlexbeamSection:
-    """Stiffnesses at one spanwise station of a tapered flexbeam."""
-
-    station: float  #: s, distance from the root [m]
-    axial_stiffness: float  #: EA [N]
-    flap_stiffness: float  #: EI flapwise, bending about e2 [N m^2]
-    lag_stiffness: float  #: EI chordwise, bending about e3 [N m^2]
-    torsion_stiffness: float  #: GJ [N m^2]
-
-
-@dataclass(frozen=True, slots=True, kw_only=True)
-class FlexbeamProperties:
-    """Flexbeam geometry and stiffness, [H79] Figs. 2-3.
-
-    With ``sections`` empty the scalar stiffnesses hold along the span; otherwise the
-    table replaces them: linear interpolation between stations, held constant before
-    the first and after the last station.
-    """
-
-    length: float  #: l [m]
-    axial_stiffness: float  #: EA [N]
-    flap_stiffness: float  #: EI flapwise, bending about the chordwise axis e2 [N m^2]
-    lag_stiffness: float  #: EI chordwise, bending about the flapwise axis e3 [N m^2]
-    torsion_stiffness: float  #: GJ [N m^2]
-    precone: float = 0.0  #: beta_f [rad]
-    prelag: float = 0.0  #: zeta_f, positive lead [rad]
-    pitch: float = 0.0  #: theta_f [rad]
-    sections: tuple[FlexbeamSection, ...] = ()
-
-    def __post_init__(self) -> None:
-        length = require_positive("flexbeam.length", self.length, "m")
-        for name, unit in (
-            ("axial_stiffness", "N"),
-            ("flap_stiffness", "N m^2"),
-            ("lag_stiffness", "N m^2"),
-            ("torsion_stiffness", "N m^2"),
-        ):
-            require_positive(f"flexbeam.{name}", getattr(self, name), unit)
-            for i, sec in enumerate(self.sections):
-                require_positive(f"flexbeam.sections[{i}].{name}", getattr(sec, name), unit)
-        for name in ("precone", "prelag", "pitch"):
-            if not np.isfinite(float(getattr(self, name))):
-                raise ConfigError(f"flexbeam.{name} = {getattr(self, name)!r} rad: must be finite")
-        stations = [float(sec.station) for sec in self.sections]
-        for i, s in enumerate(stations):
-            if not (0.0 <= s <= length) or (i > 0 and s <= stations[i - 1]):
-                raise ConfigError(
-                    f"flexbeam.sections[{i}].station = {s!r} m: stations must increase "
-                    f"strictly within [0, flexbeam.length = {length!r} m]"
-                )
-
-    @classmethod
-    def uniform(
-        cls,
-        length: float,
-        EA: float,
-        EI_flap: float,
-        EI_lag: float,
-        GJ: float,
-        precone: float = 0.0,
-        prelag: float = 0.0,
-        pitch: float = 0.0,
-    ) -> FlexbeamProperties:
-        """Return a uniform flexbeam.
-
-        Parameters
-        ----------
-        length
-            ``l`` [m].
-        EA
-            Axial stiffness [N].
-        EI_flap, EI_lag
-            Flapwise (about ``e2``) and chordwise (about ``e3``) bending stiffness [N m^2].
-        GJ
-            Torsion stiffness [N m^2].
-        precone, prelag, pitch
-            Built-in angles ``beta_f, zeta_f, theta_f`` [rad].
-
-        Returns
-        -------
-        FlexbeamProperties
-            With no ``sections``.
-        """
-        return cls(
-            length=length,
-            axial_stiffness=EA,
-            flap_stiffness=EI_flap,
-            lag_stiffness=EI_lag,
-            torsion_stiffness=GJ,
-            precone=precone,
-            prelag=prelag,
-            pitch=pitch,
-        )
-
-    @classmethod
-    def from_config(cls, cfg: Any) -> FlexbeamProperties:
-        """Return the properties of a configuration's flexbeam.
-
-        Parameters
-        ----------
-        cfg
-            Any object with ``cfg.flexbeam.length, .axial_stiffness, .flap_stiffness,
-            .lag_stiffness, .torsion_stiffness, .precone, .prelag, .pitch`` and
-            ``.sections`` (each with ``.station`` and the four stiffnesses), in SI
-            units; :class:`bearingless.config.Config` is one.
-
-        Returns
-        -------
-        FlexbeamProperties
-            A validated copy.
-        """
-        fb = cfg.flexbeam
-        sections = tuple(
-            FlexbeamSection(
-                station=float(s.station),
-                axial_stiffness=float(s.axial_stiffness),
-                flap_stiffness=float(s.flap_stiffness),
-                lag_stiffness=float(s.lag_stiffness),
-                torsion_stiffness=float(s.torsion_stiffness),
-            )
-            for s in getattr(fb, "sections", ())
-        )
-        return cls(
-            length=float(fb.length),
-            axial_stiffness=float(fb.axial_stiffness),
-            flap_stiffness=float(fb.flap_stiffness),
-            lag_stiffness=float(fb.lag_stiffness),
-            torsion_stiffness=float(fb.torsion_stiffness),
-            precone=float(fb.precone),
-            prelag=float(fb.prelag),
-            pitch=float(fb.pitch),
-            sections=sections,
-        )
-
-    @property
-    def C_hub_root(self) -> Array:
-        """Root frame in hub components, ``R3(zeta_f) R2(-beta_f) R1(theta_f)`` [-]."""
-        return np.asarray(rotation_from_angles(self.prelag, self.precone, self.pitch), float)
-
-    @property
-    def undeformed_tip(self) -> Array:
-        """Undeformed tip position ``l C_hub_root e1`` relative to the root [m]."""
-        return self.length * self.C_hub_root[:, 0]
-
-
-@dataclass(frozen=True, slots=True)
-class Grid:
-    """Integration grid and interpolation table of one (properties, steps) pair."""
-
-    nodes: Array
-    seg: NDArray[np.int64]
-    st: Array
-    tab: Array
-    C0: Array
-    length: float
-    cm: float  #: l / min(EA l^2, EI, GJ) [1/(N m)], turns moments into rotations
-    ei_bending: float  #: min(EI_flap, EI_lag) along the span [N m^2]
-    ea_nodes: Array  #: EA at the nodes [N], for the stretch check of every solution
-    tip0: Array  #: undeformed tip l C0 e1 relative to the root [m]
-
-
-@functools.lru_cache(maxsize=64)
-def grid(props: FlexbeamProperties, steps: int) -> Grid:
-    """Return the grid: ``steps`` uniform steps with every table station as a node."""
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
-        raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
-    length = float(props.length)
-    keys = ("axial_stiffness", "torsion_stiffness", "flap_stiffness", "lag_stiffness")
-    rows = props.sections or (props,)
-    st = [float(getattr(r, "station", 0.0)) for r in rows]
-    tab = [[float(getattr(r, k)) for k in keys] for r in rows]
-    if st[0] > 0.0:
-        st.insert(0, 0.0)
-        tab.insert(0, tab[0])
-    if st[-1] < length:
-        st.append(length)
-        tab.append(tab[-1])
-    st_a = np.array(st)
-    nodes = np.union1d(np.linspace(0.0, length, steps + 1), st_a)
-    nodes = nodes[np.concatenate(([True], np.diff(nodes) > 1e-12 * length))]
-    nodes[-1] = length
-    mid = 0.5 * (nodes[1:] + nodes[:-1])
-    seg = np.clip(np.searchsorted(st_a, mid) - 1, 0, len(st_a) - 2).astype(np.int64)
-    tab_a = np.array(tab)
-    stiff_min = min(float(tab_a[:, 1:].min()), float(tab_a[:, 0].min()) * length**2)
-    ea_nodes = np.interp(nodes, st_a, tab_a[:, 0])
-    C0 = props.C_hub_root
-    tip0 = length * C0[:, 0]
-    for a in (nodes, seg, st_a, tab_a, ea_nodes, C0, tip0):
-        a.setflags(write=False)
-    cm, ei_bending = length / stiff_min, float(tab_a[:, 2:].min())
-    return Grid(nodes, seg, st_a, tab_a, C0, length, cm, ei_bending, ea_nodes, tip0)
 
 
 #: Shooting segments per unit of ``k l = l sqrt(|F| / EI_min)``: Newton's basin for one
@@ -287,95 +97,6 @@ def cross(a: Array, b: Array) -> Array:
         ),
         axis=-1,
     )
-
-
-def readonly(a: ArrayLike) -> Array:
-    """Return ``a`` as a read-only float array, copied unless its memory is already frozen."""
-    if isinstance(a, np.ndarray) and a.dtype == np.float64 and not a.flags.writeable:
-        base = a.base  # a view of a read-only owner (a solution's own table) is kept
-        if base is None or (
-            isinstance(base, np.ndarray) and base.base is None and not base.flags.writeable
-        ):
-            return a
-    out = np.array(a, dtype=float)
-    out.setflags(write=False)
-    return out
-
-
-@dataclass(frozen=True, slots=True)
-class FlexbeamSolution:
-    """Flexbeam equilibrium: tip loads, tip pose, root loads, deformed shape, tangent.
-
-    All vectors in hub components; arrays are read-only copies.
-    """
-
-    tip_force: Array  #: F, force of the blade on the flexbeam tip (3,) [N]
-    tip_moment: Array  #: M, moment of the blade on the tip, about the tip (3,) [N m]
-    tip_displacement: Array  #: u = r_tip - l C_hub_root e1 (3,) [m]
-    tip_rotation: Array  #: C = C_hub_tip C_hub_root^T, elastic rotation (3, 3) [-]
-    root_force: Array  #: force of the hub on the flexbeam root, -F (3,) [N]
-    root_moment: Array  #: moment of the hub on the root, about the root, -M_R (3,) [N m]
-    stations: Array  #: s at the integration nodes (n,) [m]
-    positions: Array  #: r(s) relative to the root point (n, 3) [m]
-    rotations: Array  #: C_hub_section(s) (n, 3, 3) [-]
-    internal_moments: Array  #: m(s), moment of the outboard part about r(s) (n, 3) [N m]
-    iterations: int  #: Newton (or Levenberg-Marquardt: integrations) iterations [-]
-    residual: float  #: final nondimensional residual [-]
-    steps: int  #: uniform integration steps (0: adaptive integration) [-]
-    #: exact K = d(F, M)/d(u, phi) (6, 6) [N/m, N, N, N m]; None if not computed
-    stiffness: Array | None = field(default=None)
-
-    def __post_init__(self) -> None:
-        for name in (
-            "tip_force",
-            "tip_moment",
-            "tip_displacement",
-            "tip_rotation",
-            "root_force",
-            "root_moment",
-            "stations",
-            "positions",
-            "rotations",
-            "internal_moments",
-        ):
-            object.__setattr__(self, name, readonly(getattr(self, name)))
-        if self.stiffness is not None:
-            object.__setattr__(self, "stiffness", readonly(self.stiffness))
-        object.__setattr__(self, "iterations", int(self.iterations))
-        object.__setattr__(self, "residual", float(self.residual))
-        object.__setattr__(self, "steps", int(self.steps))
-
-    @classmethod
-    def _frozen(cls, **fields: Any) -> FlexbeamSolution:
-        """Return a solution from every field, arrays already read-only and its own.
-
-        For the solvers' results, built from frozen copies: ``__post_init__`` would
-        copy each array again.
-        """
-        sol = object.__new__(cls)
-        for name, value in fields.items():
-            object.__setattr__(sol, name, value)
-        return sol
-
-    @property
-    def root_internal_moment(self) -> Array:
-        """``M_R = M + r_tip x F``, internal moment at the root about the root (3,) [N m]."""
-        return -self.root_moment
-
-    def to_dict(self) -> dict[str, Any]:
-        """Return the fields as JSON-ready Python lists and numbers.
-
-        Returns
-        -------
-        dict
-            Field name to value: arrays as nested lists, ``stiffness`` None for a
-            solution of the paper's scheme.
-        """
-        out: dict[str, Any] = {}
-        for name in self.__dataclass_fields__:
-            v = getattr(self, name)
-            out[name] = v.tolist() if isinstance(v, np.ndarray) else v
-        return out
 
 
 def vec3(name: str, value: ArrayLike, unit: str) -> Array:

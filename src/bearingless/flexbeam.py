@@ -33,18 +33,20 @@ growing modes ``exp(k s)``, so the beam is cut into segments whose start states 
 the unknowns (multiple shooting; the discrete solution is the same). The tangent
 follows from the Jacobian by the implicit function theorem, exact for the discrete
 equations. A pose solve from a neighbouring solution starts from the Newton step off
-it, taken with its exact stiffness, and iterates with that Jacobian (chord steps),
-integrating the sensitivities only for the converged state's tangent. Kernels:
-:mod:`bearingless._flexbeam_kernel` (integration) and
-:mod:`bearingless._flexbeam_shooting` (residuals, Jacobians); the paper's own scheme is
-:mod:`bearingless.flexbeam_paper`. Timings: ``docs/performance.md``.
+it (:mod:`bearingless._flexbeam_start`); loads that depend on the tip pose are solved
+for in :mod:`bearingless._flexbeam_pose_dependent`. The data:
+:mod:`bearingless._flexbeam_properties`, :mod:`bearingless._flexbeam_grid` and
+:mod:`bearingless._flexbeam_result`; the shooting state and its Newton driver:
+:mod:`bearingless._flexbeam_model`. Kernels: :mod:`bearingless._flexbeam_kernel`
+(integration) and :mod:`bearingless._flexbeam_shooting` (residuals, Jacobians); the
+paper's own scheme is :mod:`bearingless.flexbeam_paper`. Timings:
+``docs/performance.md``.
 """
 
 from __future__ import annotations
 
 import functools
 import logging
-from collections.abc import Callable
 from dataclasses import replace
 from typing import Protocol
 
@@ -52,25 +54,23 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _flexbeam_shooting as _s
+from ._flexbeam_grid import grid
 from ._flexbeam_model import (
     NO_POSE,
-    PREDICTOR_ERROR,
-    TABLEAU,
     Array,
-    FlexbeamProperties,
-    FlexbeamSection,
-    FlexbeamSolution,
-    Grid,
     Shooting,
     check_guess,
     continuation,
     cross,
     fmt,
-    grid,
     log_rotation,
     segment_nodes,
     vec3,
 )
+from ._flexbeam_pose_dependent import PoseLoads, solve_pose_dependent
+from ._flexbeam_properties import FlexbeamProperties, FlexbeamSection
+from ._flexbeam_result import FlexbeamSolution, tip_stiffness
+from ._flexbeam_start import _from_neighbour, _max_angle, _rotated
 from .errors import ConvergenceError
 
 __all__ = [
@@ -377,85 +377,6 @@ _EYE3 = np.eye(3)
 _ORTHONORMAL = 1e-9 + 1e-5 * _EYE3
 
 
-def _max_angle(C: Array) -> float:
-    """Return the largest component of the rotation vector of ``C`` [rad]."""
-    return float(np.max(np.abs(log_rotation(C))))
-
-
-def _rotated(solution: FlexbeamSolution, R: Array) -> FlexbeamSolution:
-    r"""Return ``solution`` turned rigidly by the hub-frame rotation ``R``.
-
-    A massless beam's equilibrium turned with its root is an equilibrium of the turned
-    beam: every vector ``v -> R v``, every rotation ``C_hub_x -> R C_hub_x``, the
-    elastic tip rotation ``C -> R C R^T`` and the tip stiffness ``K -> \mathrm{diag}(R,
-    R)\, K\, \mathrm{diag}(R, R)^T``. The guess of a beam whose built-in angles
-    (:math:`\beta_f, \zeta_f, \theta_f`) differ from this one's, turned by ``R =
-    C_{hub,root} C_{hub,root,g}^T``, is then exact for this beam if nothing else differs:
-    a sweep of a built-in angle warm-starts each pose solve as a sweep of the pitch does.
-    """
-    T = np.zeros((6, 6))
-    T[0:3, 0:3] = T[3:6, 3:6] = R
-    K = solution.stiffness
-    return replace(
-        solution,
-        tip_force=R @ solution.tip_force,
-        tip_moment=R @ solution.tip_moment,
-        tip_displacement=R @ solution.tip_displacement,
-        tip_rotation=R @ solution.tip_rotation @ R.T,
-        root_force=R @ solution.root_force,
-        root_moment=R @ solution.root_moment,
-        positions=solution.positions @ R.T,
-        rotations=R @ solution.rotations,
-        internal_moments=solution.internal_moments @ R.T,
-        stiffness=None if K is None else T @ K @ T.T,
-    )
-
-
-def _from_neighbour(
-    g: Grid,
-    guess: FlexbeamSolution,
-    u: Array,
-    C: Array,
-    r_t: Array,
-    C_t: Array,
-    tol: float,
-    max_iter: int,
-    converged: Callable[[Shooting, tuple[int, float, int, Array]], FlexbeamSolution | None],
-) -> FlexbeamSolution | None:
-    r"""Solve a pose from a neighbouring solution and its exact tip stiffness, or None.
-
-    The start is the Newton step from the neighbour: its loads moved along its tangent,
-    :math:`(F, M) = (F_g, M_g) + K_g\,(u - u_g,\ \log(C C_g^T))` (the pose change as
-    displacement and hub-frame rotation vector, as ``K`` is defined), transferred to the
-    target tip; then chord steps with the neighbour's Jacobian (:meth:`Shooting.chord`),
-    or Newton if they stall, which must improve on the neighbour's residual at the new
-    pose. Single shooting only: with interior shooting nodes (tension) the neighbour's
-    shape there does not match the predicted loads (its moments are off by about ``(k
-    l)^2`` times the pose change), a worse start than the neighbour itself, so None.
-    ``converged`` turns a result into the solution (None unless converged).
-    """
-    assert guess.stiffness is not None
-    loads, jac_inv = np.empty(6), np.empty((6, 6))
-    delta, norm0 = _s.neighbour_start(
-        guess.stiffness, guess.tip_force, guess.tip_moment, guess.positions[-1],
-        guess.tip_rotation, u - guess.tip_displacement, C, g.length, g.cm, loads, jac_inv,
-    )  # fmt: skip
-    if not (norm0 < np.inf and np.isfinite(loads).all()):
-        return None
-    F, M = loads[0:3], loads[3:6]
-    sn = segment_nodes(g, float(np.sqrt(F @ F)))
-    if sn.size > 2:
-        return None
-    sh = Shooting(g, sn)
-    sh.start(F, M, guess, r_t)
-    expected = PREDICTOR_ERROR * delta * delta + guess.residual
-    sol = converged(sh, sh.chord(jac_inv, r_t, C_t, tol, max_iter, delta, norm0, expected))
-    if sol is not None:
-        return sol
-    sh.start(F, M, guess, r_t)
-    return converged(sh, sh.newton(_s.POSE, M, r_t, C_t, tol, max_iter, norm0))
-
-
 def _pose_predictor(
     props: FlexbeamProperties, steps: int, u: Array, C: Array
 ) -> tuple[Array, Array]:
@@ -478,48 +399,6 @@ def _pose_predictor(
         )
     FM = _zero_load_stiffness(props, steps) @ np.r_[u + shortening * C0[:, 0], log_rotation(C)]
     return FM[0:3], FM[3:6]
-
-
-def tip_stiffness(solution: FlexbeamSolution) -> Array:
-    r"""Return the exact tip stiffness ``K = d(F, M)/d(u, phi)`` (6, 6) at an equilibrium.
-
-    Parameters
-    ----------
-    solution
-        An equilibrium from :func:`solve_tip_loads`, :func:`solve_tip_pose` or
-        :func:`solve_pose_dependent`.
-
-    Returns
-    -------
-    ndarray, shape (6, 6)
-        Blocks ``[[dF/du, dF/dphi], [dM/du, dM/dphi]]`` [N/m, N, N, N m]; ``phi`` is the
-        hub-frame rotation increment of the tip (``dC = [dphi]x C``), ``M`` is about the
-        moving tip point.
-
-    Notes
-    -----
-    Computed with the solution, by the implicit function theorem on the discrete
-    shooting equations: with the tip pose prescribed, :math:`J\,dx = -\partial R /
-    \partial(u, \phi)`, where ``J`` is the exact Jacobian of the residuals with respect
-    to the unknowns ``x`` (``F``, ``M_R`` and the interior shooting nodes); for a single
-    segment this is
-
-    .. math:: K = \begin{bmatrix} I & 0 \\ -[r_{tip}]_\times & I \end{bmatrix}
-              \left(\frac{\partial(u, \phi)}{\partial(F, M_R)}\right)^{-1}
-              + \begin{bmatrix} 0 & 0 \\ [F]_\times & 0 \end{bmatrix}.
-
-    It replaces [H79] Eq. (5) (see :func:`tip_stiffness_perturbation`). ``K`` is
-    symmetric at zero load and whenever the tip moment vanishes; with a tip moment
-    ``M`` its antisymmetric part is fixed by the load,
-    :math:`K_{\phi\phi} - K_{\phi\phi}^T = -[M]_\times`, because the rotation increments
-    ``phi`` are not differentials of coordinates (docs/theory.md).
-    """
-    if solution.stiffness is None:
-        raise ValueError(
-            "solution.stiffness is None (a solution of the paper's scheme): use "
-            "tip_stiffness_perturbation for it"
-        )
-    return np.array(solution.stiffness, dtype=float)
 
 
 class _TipLoadSolver(Protocol):
@@ -608,141 +487,3 @@ def tip_stiffness_perturbation(
         flex[0:3, j] = (pert.tip_displacement - solution.tip_displacement) / delta
         flex[3:6, j] = log_rotation(pert.tip_rotation @ solution.tip_rotation.T) / delta
     return np.asarray(np.linalg.inv(flex), dtype=float)
-
-
-#: Signature of pose-dependent loads: ``(u [m], C [-]) -> (F [N], M [N m], J (6, 6))``.
-PoseLoads = Callable[[Array, Array], tuple[ArrayLike, ArrayLike, ArrayLike]]
-
-
-def solve_pose_dependent(
-    props: FlexbeamProperties,
-    loads: PoseLoads,
-    *,
-    guess: FlexbeamSolution | None = None,
-    steps: int = 32,
-    tol: float = 1e-10,
-    max_iter: int = 50,
-) -> FlexbeamSolution:
-    r"""Return the equilibrium under tip loads that depend on the tip pose.
-
-    Parameters
-    ----------
-    props
-        Flexbeam geometry and stiffnesses.
-    loads
-        ``loads(u, C) -> (F, M, J)``: tip force [N] and moment about the tip [N m] for
-        the tip displacement ``u`` [m] and elastic rotation ``C`` [-], and ``J =
-        d(F, M)/d(u, phi)`` (6, 6) [N/m, N, N, N m] with ``dC = [dphi]x C``. An
-        inexact ``J`` only slows the iteration.
-    guess
-        A previous solution (warm start).
-    steps, max_iter
-        As :func:`solve_tip_loads`.
-    tol
-        Tolerance on the largest nondimensional residual; the tip rows are the load
-        mismatch, force times ``l^2 / min(EI, GJ)`` and moment times ``l / min(EI, GJ)``
-        [-].
-
-    Returns
-    -------
-    FlexbeamSolution
-        The equilibrium; ``stiffness`` is the flexbeam's own (the stiffness of the
-        loaded system is ``K - J``).
-
-    Raises
-    ------
-    ConvergenceError
-        Naming the last iterate's loads, the iteration count and the residual.
-
-    Notes
-    -----
-    [H79] steps 1-7 with the loads evaluated at the deflected pose (step 2): the
-    shooting equations of :func:`solve_tip_pose` with the tip rows replaced by
-    :math:`(F - F(u, C),\ M - M(u, C))`, Newton with the Jacobian
-    :math:`\partial(F, M)/\partial x - J\,\partial(u, \phi)/\partial x`.
-    """
-    check_guess(guess)
-    g = grid(props, steps)
-    tip0 = g.length * g.C0[:, 0]
-    A, b, c = TABLEAU
-
-    def applied(sh: Shooting, lam: float) -> tuple[Array, Array, Array]:
-        tip = sh.yend[-1]
-        Fe, Me, Je = loads(tip[0:3] - tip0, tip[3:12].reshape(3, 3) @ g.C0.T)
-        ext = lam * np.r_[vec3("loads F", Fe, "N"), vec3("loads M", Me, "N m")]
-        J = np.asarray(Je, dtype=float)
-        if J.shape != (6, 6) or not np.all(np.isfinite(J)):
-            raise ValueError(f"loads J = {Je!r}: expected a finite (6, 6) array")
-        return ext[0:3], ext[3:6], lam * J
-
-    def evaluate(sh: Shooting, lam: float) -> tuple[Array, Array]:
-        _s.integrate_segments(
-            g.nodes, g.seg, g.st, g.tab, A, b, c, sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.F, True,
-            True, sh.ys, sh.yend, sh.Yend,
-        )  # fmt: skip
-        n = 9 * sh.S - 3
-        R, Jac = np.empty(n), np.empty((n, n))
-        tip = sh.yend[-1]
-        # the POSE system about the tip pose just reached: its tip rows are d(pose)/dx
-        _s.assemble(
-            sh.sn, sh.Rs, sh.Cs, sh.Ms, sh.yend, sh.Yend, _s.POSE, tip[12:15],
-            tip[0:3].copy(), tip[3:12].reshape(3, 3).copy(), g.length, g.cm, R, Jac,
-        )  # fmt: skip
-        if not np.all(np.isfinite(tip)):  # a diverged trial step: reject it
-            return np.full(n, np.inf), Jac
-        Fe, Me, Je = applied(sh, lam)
-        row = 9 * (sh.S - 1)
-        dpose = Jac[row : row + 6].copy()
-        dpose[0:3] *= g.length  # back to [m] and [rad] per scaled unknown
-        # d(F, m_end)/dx per scaled unknown: F is the last three unknowns, m_end from
-        # the last segment's moment, rotation and force sensitivities
-        dload = np.zeros((6, n))
-        dload[0:3, n - 3 :] = np.eye(3) / (g.cm * g.length)
-        k, Y = sh.S - 1, sh.Yend[-1]
-        cols_m = np.arange(3) if k == 0 else 3 + 9 * (k - 1) + 6 + np.arange(3)
-        dload[3:6, cols_m] = Y[3:6, 12:15].T / g.cm
-        if k > 0:
-            dload[3:6, 3 + 9 * (k - 1) + 3 + np.arange(3)] = Y[0:3, 12:15].T
-        dload[3:6, n - 3 :] = Y[6:9, 12:15].T / (g.cm * g.length)
-        unit = np.r_[np.full(3, g.cm * g.length), np.full(3, g.cm)]
-        R[row : row + 6] = unit * np.r_[sh.F - Fe, tip[12:15] - Me]
-        Jac[row : row + 6] = unit[:, None] * (dload - Je @ dpose)
-        return R, Jac
-
-    def newton(sh: Shooting, lam: float) -> tuple[int, float, int]:
-        return sh.damped_newton(lambda: evaluate(sh, lam), _s.POSE, tol, max_iter)
-
-    if guess is not None:
-        F, M = guess.tip_force, guess.tip_moment
-    else:
-        Fe, Me, _ = loads(np.zeros(3), np.eye(3))
-        F, M = vec3("loads F", Fe, "N"), vec3("loads M", Me, "N m")
-    sh = Shooting(g, segment_nodes(g, float(np.linalg.norm(F))))
-    sh.start(F, M, guess)
-    iters, res, status = newton(sh, 1.0)
-    if status != _s.CONVERGED:
-        # homotopy: scale the pose-dependent loads up from zero (the undeformed beam)
-        kept = Shooting(g, sh.sn)
-        kept.start(np.zeros(3), np.zeros(3), None)
-
-        def attempt(done: float, lam: float) -> tuple[int, float, int]:
-            sh.copy_from(kept)
-            return newton(sh, lam)
-
-        def accept(lam: float) -> None:
-            kept.copy_from(sh)
-
-        ok, more, res, lam = continuation(attempt, accept, 20 * max_iter)
-        iters += more
-        if not ok:
-            raise ConvergenceError(
-                f"flexbeam equilibrium under pose-dependent loads did not converge in "
-                f"{iters} iterations at F = {fmt(sh.F)} N, M_R = {fmt(sh.Ms[0])} N m "
-                f"(residual {res:.1e} > {tol:.1e}; load continuation reached {lam:.3g})"
-            )
-    where = f"pose-dependent loads F = {fmt(sh.F)} N, M_R = {fmt(sh.Ms[0])} N m"
-    # the tangent of the converged state: the POSE system about its own tip pose
-    tip = sh.yend[-1]
-    C_tip = tip[3:12].reshape(3, 3).copy()
-    *_, K = sh.newton(_s.POSE, tip[12:15], tip[0:3].copy(), C_tip, np.inf, 0)
-    return sh.solution(sh.yend[-1, 12:15].copy(), K, iters, res, steps, where)
