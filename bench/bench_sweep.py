@@ -119,27 +119,24 @@ def _ratios(rows: list[tuple[float, float]], repeat: int) -> str:
 def _halves(cfg: object, key: str, values: np.ndarray) -> float:
     """Wall time of the sweep's two halves run at once as independent serial sweeps [s].
 
-    Two forked processes, each a ``jobs=1`` sweep of half the values, sharing nothing:
-    the speed-up this machine gives this work at this moment (the ceiling of a
-    ``jobs=2`` run, which also shares out the chunks, returns their results and tracks
-    the whole row). On this VM two independent processes sometimes run at the speed of
+    Two processes (this one and a forked one), each a ``jobs=1`` sweep of half the
+    values, sharing nothing: the speed-up this machine gives this work at this moment
+    (the ceiling of a ``jobs=2`` run, which also shares out the chunks, returns their
+    results and tracks the whole row). On this VM two independent processes sometimes run at the speed of
     one each and sometimes take up to 1.7 times as long (measured with a pure-Python
     loop), so the ceiling is measured in every repeat, next to the runs it bounds.
     """
     context = multiprocessing.get_context("fork")
     half = values.size // 2
-    # BLAS limited before the fork, as a jobs=2 sweep does (after it, OpenBLAS restarts
-    # its threads, which spin for tens of milliseconds)
+    # as a jobs=2 sweep runs: BLAS limited before the fork (after it, OpenBLAS restarts
+    # its threads, which spin for tens of milliseconds), one half in a forked process,
+    # the other here
     with threadpool_limits(limits=1, user_api="blas"):
         t0 = time.perf_counter()
-        workers = [
-            context.Process(target=sweep, args=(cfg, {key: part}))
-            for part in (values[:half], values[half:])
-        ]
-        for w in workers:
-            w.start()
-        for w in workers:
-            w.join()
+        other = context.Process(target=sweep, args=(cfg, {key: values[half:]}))
+        other.start()
+        sweep(cfg, {key: values[:half]})
+        other.join()
         return time.perf_counter() - t0
 
 
@@ -164,6 +161,7 @@ def parallel(preset: str, key: str, values: np.ndarray, repeat: int) -> None:
         # about 0.1 s each (0.19 s of CPU): let them go idle before the next timing
         time.sleep(_SETTLE_SECONDS)
         ceiling = (t1 - t0) / _halves(cfg, key, values)
+        time.sleep(_SETTLE_SECONDS)  # its BLAS limit restored: the same spinning threads
         ceilings.append(ceiling)
         rows.append((t1 - t0, t2 - t1))
         same = all(
