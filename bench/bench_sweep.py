@@ -122,9 +122,10 @@ def _halves(cfg: object, key: str, values: np.ndarray) -> float:
     Two processes (this one and a forked one), each a ``jobs=1`` sweep of half the
     values, sharing nothing: the speed-up this machine gives this work at this moment
     (the ceiling of a ``jobs=2`` run, which also shares out the chunks, returns their
-    results and tracks the whole row). On this VM two independent processes sometimes run at the speed of
-    one each and sometimes take up to 1.7 times as long (measured with a pure-Python
-    loop), so the ceiling is measured in every repeat, next to the runs it bounds.
+    results and tracks the whole row). On this VM two independent processes sometimes
+    run at the speed of one each and sometimes take up to 1.7 times as long (measured
+    with a pure-Python loop), so the ceiling is measured in every repeat, next to the
+    runs it bounds.
     """
     context = multiprocessing.get_context("fork")
     half = values.size // 2
