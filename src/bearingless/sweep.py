@@ -62,10 +62,9 @@ import math
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from ._sweep_blas import _single_threaded_blas
 from ._sweep_plan import (
@@ -112,9 +111,6 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-IntArray = NDArray[np.intp]
-_T = TypeVar("_T")
-_R = TypeVar("_R")
 
 #: Points per chunk by default: the unit of parallel work, checkpointing and resume.
 #: A cold start takes 1.5-2 Newton iterations more than a warm one (5.5 or 6 against
