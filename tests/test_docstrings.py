@@ -136,11 +136,6 @@ def test_examples_in_docstrings_run(module_name: str) -> None:
     )
 
 
-ALL_MODULES = sorted(
-    info.name for info in pkgutil.walk_packages(bearingless.__path__, "bearingless.")
-)
-
-
 @pytest.mark.parametrize("name", ["bearingless", *ALL_MODULES])
 def test_no_docstring_holds_a_control_character(name: str) -> None:
     r"""A backslash lost in a non-raw string: ``"\theta"`` is a tab and "heta"."""
