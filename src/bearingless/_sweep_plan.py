@@ -261,6 +261,25 @@ class _ChunkResult:
     steps: dict[tuple[int, int], Any]
 
 
+def _row_settings(plan: _Plan, row: range) -> Callable[[float], dict[str, Any]]:
+    """Return the settings at a fractional global point index ``x`` of ``row``.
+
+    The varied keys are interpolated linearly between the row's points and the links
+    applied to them (for the tracking refinement and the stability boundaries).
+    """
+    at = np.arange(row.start, row.stop, dtype=np.float64)
+    values = {k: np.array([float(plan.varied(i)[k]) for i in row]) for k in plan.keys}
+
+    def settings(x: float) -> dict[str, Any]:
+        varied = {k: float(np.interp(x, at, v)) for k, v in values.items()}
+        point: dict[str, Any] = dict(varied)
+        for key, link in plan.links:
+            point[key] = varied[link] if isinstance(link, str) else link(varied)
+        return point
+
+    return settings
+
+
 def _configured(cfg: Config, settings: Mapping[str, Any]) -> Config:
     """Return ``cfg`` with the varied and linked values of one point set."""
     for key, value in settings.items():

@@ -76,6 +76,7 @@ from ._sweep_plan import (
     _make_plan,
     _Plan,
     _result,
+    _row_settings,
     describe_key,
 )
 from ._sweep_workers import _caller_runs as _caller_runs  # for bearingless.figures
@@ -287,20 +288,13 @@ def _refiner(
     the steps already analysed (``done``) and records the others in ``wanted``,
     answering "no refinement" for them this time (see :func:`_track_rows`).
     """
-    at = np.arange(row.start, row.stop, dtype=np.float64)
-    values = {k: np.array([float(plan.varied(i)[k]) for i in row]) for k in plan.keys}
+    settings_at = _row_settings(plan, row)
 
     def refine(pa: float, pb: float) -> list[Modes]:
         if (pa, pb) in done:
             return done[pa, pb] or []
-        settings = []
-        for x in np.linspace(pa, pb, REFINE_POINTS + 2)[1:-1]:
-            varied = {k: float(np.interp(x, at, v)) for k, v in values.items()}
-            point: dict[str, Any] = dict(varied)
-            for key, link in plan.links:
-                point[key] = varied[link] if isinstance(link, str) else link(varied)
-            settings.append(point)
-        wanted[pa, pb] = _Refinement(plan.cfg, tuple(settings))
+        xs = np.linspace(pa, pb, REFINE_POINTS + 2)[1:-1]
+        wanted[pa, pb] = _Refinement(plan.cfg, tuple(settings_at(float(x)) for x in xs))
         return []
 
     return refine
