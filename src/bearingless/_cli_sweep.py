@@ -53,6 +53,12 @@ def _add_sweep(subparsers: Any) -> None:
         metavar="KEY=VARIED",
         help="KEY follows the varied key VARIED, e.g. flexbeam.pitch=analysis.pitch",
     )
+    p.add_argument(
+        "--boundaries",
+        action="store_true",
+        help="locate where each tracked mode's sigma crosses zero between the points "
+        "(Brent's method; printed after the table, or in the JSON)",
+    )
     p.add_argument("--json", action="store_true", help="print the sweep's JSON on stdout")
     p.add_argument("--out", metavar="FILE", type=Path, help="write every point: FILE.csv or JSON")
     p.add_argument(
@@ -284,12 +290,25 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         _say(f"wrote {args.out}")
     if args.plot is not None and result.converged.any():
         _plot_sweep(args.plot, result, args.mode)
+    boundaries = None
+    if args.boundaries and result.converged.any():
+        from .boundaries import stability_boundaries
+
+        boundaries = stability_boundaries(result)
     if args.json:
         from .sweepio import sweep_document
 
-        print(json.dumps(sweep_document(result), indent=2, allow_nan=False))
+        document = sweep_document(result)
+        if boundaries is not None:
+            document["boundaries"] = [b.to_dict() for b in boundaries]
+        print(json.dumps(document, indent=2, allow_nan=False))
     else:
         print(_sweep_table(result, _source(args), seconds))
+        if boundaries is not None:
+            from .boundaries import describe
+
+            print()
+            print(describe(boundaries, result.keys[-1] if result.grid else result.keys[0]))
     failures = result.failures
     if failures and not result.converged.any():
         _say(f"numerical failure: all {len(failures)} points failed; first: {failures[0][2]}")
