@@ -100,7 +100,7 @@ def test_two_crossings_of_one_mode(monkeypatch: pytest.MonkeyPatch) -> None:
     assert [(b.label, b.kind) for b in found] == [("a", "onset"), ("a", "recovery")]
     assert abs(found[0].values["analysis.pitch"] - 0.1) < 1e-7  # xtol 1e-6 of 0.06
     assert abs(found[1].values["analysis.pitch"] - 0.2) < 1e-7
-    text = describe(found, "analysis.pitch")
+    text = describe(found, ["analysis.pitch"])
     assert "onset" in text
     assert "recovery" in text
     assert "0.1" in text
@@ -125,7 +125,7 @@ def test_a_failed_refinement_is_recorded_with_the_interpolated_estimate(
     assert np.isnan(b.residual)
     assert b.evaluations == 0
     assert json.dumps(b.to_dict(), allow_nan=False)  # NaN written as null
-    assert "not refined" in describe([b], "analysis.pitch")
+    assert "not refined" in describe([b], ["analysis.pitch"])
 
 
 def test_bad_input_names_the_argument(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -183,6 +183,11 @@ def test_cli_prints_and_writes_the_boundaries(capsys: Any) -> None:
     out = capsys.readouterr().out
     assert "stability boundaries (sigma = 0):" in out
     assert re.search(r"regressing lag\s+0 onset\s+0\.6582", out), out
+    grid = ["sweep", "air-resonance-IIA", "--vary", "fuselage.pitch_inertia=2000,8000"]
+    assert main([*grid, "--vary", "rotor.speed_ratio=0.5:1.2:4", "--boundaries"]) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"fuselage\.pitch_inertia\s+rotor\.speed_ratio", out), out
+    assert re.search(r"regressing torsion\s+1 onset\s+8000\s+1\.00", out), out  # row 2
     assert main([*argv, "--json"]) == 0
     document = json.loads(capsys.readouterr().out)
     kinds = [(b["label"], b["kind"]) for b in document["boundaries"]]

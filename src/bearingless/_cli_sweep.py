@@ -308,7 +308,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             from .boundaries import describe
 
             print()
-            print(describe(boundaries, result.keys[-1] if result.grid else result.keys[0]))
+            print(describe(boundaries, result.keys))
     failures = result.failures
     if failures and not result.converged.any():
         _say(f"numerical failure: all {len(failures)} points failed; first: {failures[0][2]}")

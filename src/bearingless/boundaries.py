@@ -271,15 +271,15 @@ def _index_of(modes: Modes, eigenvalue: complex) -> int:
     return int(np.flatnonzero(modes.eigenvalues == eigenvalue)[0])
 
 
-def describe(boundaries: Sequence[Boundary], key: str) -> str:
+def describe(boundaries: Sequence[Boundary], keys: Sequence[str]) -> str:
     """Return the table of ``bearingless sweep --boundaries``: one line per crossing.
 
     Parameters
     ----------
     boundaries
         From :func:`stability_boundaries`.
-    key
-        The row's varied key, whose value is shown.
+    keys
+        The keys whose values are shown (a grid's: every varied key, the row's last).
 
     Returns
     -------
@@ -288,13 +288,16 @@ def describe(boundaries: Sequence[Boundary], key: str) -> str:
     """
     if not boundaries:
         return "stability boundaries: no tracked mode changes stability"
+    width = [max(12, len(k)) for k in keys]
+    head = " ".join(f"{k:>{w}}" for k, w in zip(keys, width, strict=True))
     lines = [
         "stability boundaries (sigma = 0):",
-        f"{'mode':<24} {'line':>4} {'kind':<9} {key:>22} {'omega/Omega':>12}  analyses",
+        f"{'mode':<24} {'line':>4} {'kind':<9} {head} {'omega/Omega':>12}  analyses",
     ]
     for b in boundaries:
+        cells = " ".join(f"{b.values[k]:>{w}.6g}" for k, w in zip(keys, width, strict=True))
         text = (
-            f"{b.label:<24} {b.line:>4} {b.kind:<9} {b.values[key]:>22.6g} "
+            f"{b.label:<24} {b.line:>4} {b.kind:<9} {cells} "
             f"{b.frequency_per_rev:>12.4f}  {b.evaluations:>8}"
         )
         if b.error is not None:
