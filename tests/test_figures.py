@@ -191,6 +191,29 @@ def test_ours_is_generated_from_the_data(hub_fixed: list[FigureData]) -> None:
     assert f"θ_f = θ_0.75 is more stable than θ_f = 0 at {more} of 31 points." in sentence
 
 
+def test_crossings_in_ours_are_the_located_boundaries(hub_fixed: list[FigureData]) -> None:
+    """Every sign change of a drawn curve's sigma is located, and the text quotes it.
+
+    Each boundary lies inside its bracket, with sigma there below 1e-5 1/s (the
+    position's tolerance, 1e-6 of the step, times the slope); the sentence gives its
+    value to 4 digits instead of the linear interpolation.
+    """
+    crossings = 0
+    for data in hub_fixed:
+        key = data.figure.key
+        for c in data.drawn:
+            assert c.track is not None
+            s = c.track.sigma
+            assert len(c.boundaries) == int(np.sum(np.sign(s[:-1]) * np.sign(s[1:]) < 0))
+            for b in c.boundaries:
+                crossings += 1
+                assert b.error is None
+                assert b.bracket[0] < b.position < b.bracket[1]
+                assert abs(b.residual) < 1e-5
+                assert f"= {b.values[key]:.4g} rad (unstable" in data.ours()
+    assert crossings >= 3  # Figs. 7, 10 and 12 cross on our presets
+
+
 # --------------------------------------------------------------------------- outputs
 
 

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._figures_specs import _PITCH, _SPEED, Curve, PaperFigure
+from .boundaries import Boundary
 from .sweep import SweepResult, Track, describe_key
 
 __all__ = ["CurveData", "FigureData"]
@@ -38,12 +39,16 @@ class CurveData:
         The mode drawn (``None`` when it could not be found).
     error
         Why the curve is missing (``None`` when drawn).
+    boundaries
+        Where the mode's ``sigma`` crosses zero, located between the points
+        (:func:`bearingless.boundaries.stability_boundaries`).
     """
 
     curve: Curve
     result: SweepResult | None
     track: Track | None
     error: str | None
+    boundaries: tuple[Boundary, ...] = ()
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -137,7 +142,7 @@ class FigureData:
             assert c.result is not None
             x = c.track.parameters[key]
             failed = len(c.result.failures)
-            parts.append(_describe(c.curve, key, x, c.track.sigma, failed))
+            parts.append(_describe(c.curve, key, x, c.track.sigma, failed, c.boundaries))
         parts += _compare(self.drawn, key)
         return " ".join(parts)
 
@@ -154,8 +159,19 @@ def _number(x: float) -> str:
     return f"{x:.3g}" if abs(x) >= 1e-3 or x == 0 else f"{x:.2e}"
 
 
-def _describe(curve: Curve, key: str, x: NDArray[Any], sigma: NDArray[Any], failed: int) -> str:
-    """One sentence on a curve: trend, extremes, zero crossings, failures."""
+def _describe(
+    curve: Curve,
+    key: str,
+    x: NDArray[Any],
+    sigma: NDArray[Any],
+    failed: int,
+    boundaries: Sequence[Boundary] = (),
+) -> str:
+    """One sentence on a curve: trend, extremes, zero crossings, failures.
+
+    A crossing is the located boundary where there is one (4 digits), else the linear
+    interpolation between the points ("≈").
+    """
     sym, unit = _symbol(key)
     ok = np.isfinite(sigma)
     x, s = np.asarray(x)[ok], np.asarray(sigma)[ok]
@@ -180,7 +196,12 @@ def _describe(curve: Curve, key: str, x: NDArray[Any], sigma: NDArray[Any], fail
     if extremes:
         text += " (" + ", ".join(extremes) + ")"
     crossings = []
-    for i in np.flatnonzero(np.sign(s[:-1]) * np.sign(s[1:]) < 0).tolist():
+    located = [b for b in boundaries if b.error is None]
+    if located:
+        for b in located:
+            side = "below" if b.kind == "recovery" else "above"
+            crossings.append(f"{sym} = {b.values[key]:.4g}{unit} (unstable {side})")
+    for i in [] if located else np.flatnonzero(np.sign(s[:-1]) * np.sign(s[1:]) < 0).tolist():
         xc = x[i] - s[i] * (x[i + 1] - x[i]) / (s[i + 1] - s[i])
         side = "below" if s[i] < 0 else "above"
         crossings.append(f"{sym} ≈ {_number(float(xc))}{unit} (unstable {side})")

@@ -140,6 +140,7 @@ def stability_boundaries(
     *,
     link: Mapping[str, Link] | None = None,
     xtol: float = 1e-6,
+    tracks: Sequence[Track] | None = None,
 ) -> tuple[Boundary, ...]:
     """Return every crossing of ``sigma = 0`` of the tracked modes, located exactly.
 
@@ -153,6 +154,8 @@ def stability_boundaries(
     xtol
         Tolerance on the position, as a fraction of the step between the two points
         (``0 < xtol < 0.5``).
+    tracks
+        Only these tracks of ``result`` (default all).
 
     Returns
     -------
@@ -173,7 +176,10 @@ def stability_boundaries(
     plan = _plan_of(result, dict(link or {}))
     rows = plan.rows()
     out: list[Boundary] = []
-    for track in result.tracks:
+    chosen = result.tracks if tracks is None else tracks
+    for track in chosen:
+        if not any(track is t for t in result.tracks):
+            raise ConfigError(f"tracks: {track.label!r} (line {track.line}) is not of this sweep")
         present = track.present
         sigma = track.sigma
         for p in range(track.points.size - 1):

@@ -40,6 +40,7 @@ from numpy.typing import NDArray
 from ._figures_result import CurveData, FigureData
 from ._figures_result import _describe as _describe  # for the tests
 from ._figures_specs import FIGURES, Curve, PaperFigure, TorqueTube
+from .boundaries import stability_boundaries
 from .config import dumps_toml
 from .errors import BearinglessError, NotImplementedAnalysisError
 from .io import write_text
@@ -181,9 +182,12 @@ def _curve_data(curve: Curve, result: SweepResult | None, error: str | None) -> 
         first = result.failures[0][2] if result.failures else "no point converged"
         return CurveData(curve, result, None, f"no point converged ({first})")
     try:
-        return CurveData(curve, result, select_mode(result, curve.mode), None)
+        track = select_mode(result, curve.mode)
     except BearinglessError as error:
         return CurveData(curve, result, None, str(error))
+    # where its sigma crosses zero, located (failed refinements carry their error)
+    found = stability_boundaries(result, link=dict(curve.link), tracks=[track])
+    return CurveData(curve, result, track, None, found)
 
 
 def compute_figures(
