@@ -141,10 +141,13 @@ def test_bad_input_names_the_argument(monkeypatch: pytest.MonkeyPatch) -> None:
     linked = sweep(cfg, {"analysis.pitch": np.linspace(0.0, 0.3, 4)}, link={"flexbeam.pitch": half})
     with pytest.raises(ConfigError, match=r"link flexbeam\.pitch: .*function"):
         stability_boundaries(linked)
-    found = stability_boundaries(
-        linked, link={"flexbeam.pitch": lambda v: 0.5 * v["analysis.pitch"]}
-    )
+    found = stability_boundaries(linked, link={"flexbeam.pitch": half})
     assert abs(found[0].values["flexbeam.pitch"] - 0.5 * 0.1234) < 1e-7
+    # only the tracks asked for, and they must be the sweep's own
+    assert stability_boundaries(result, tracks=[result.track("b")]) == ()
+    assert len(stability_boundaries(result, tracks=[result.track("a")])) == 1
+    with pytest.raises(ConfigError, match=r"tracks: 'a'.*not of this sweep"):
+        stability_boundaries(result, tracks=[linked.track("a")])
 
 
 def _lag(result: Any) -> list[Any]:
