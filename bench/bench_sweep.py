@@ -38,6 +38,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from bearingless.analysis import analyze
+from bearingless.boundaries import stability_boundaries
 from bearingless.config import load_config, replace_key
 from bearingless.errors import NotImplementedAnalysisError
 from bearingless.figures import write_figures
@@ -100,6 +101,22 @@ def per_point(
         f"{preset:<22} {swept}, {n:>4} points  analyze {1e3 * t_bare / n:6.2f} ms/point  "
         f"sweep {1e3 * t_sweep / n:6.2f} ms/point (tracking, {refined} refined steps, "
         f"chunk cold starts)  {iterations:.1f} Newton iterations/point"
+    )
+
+
+def boundaries(
+    preset: str, key: str, values: np.ndarray, repeat: int, settings: tuple[str, ...] = ()
+) -> None:
+    """Time locating the stability boundaries of a sweep (Brent's method per crossing)."""
+    cfg = load_config(preset, list(settings))
+    result = sweep(cfg, {key: values})
+    found = stability_boundaries(result)
+    seconds = best(lambda: stability_boundaries(result), repeat)
+    spent = [b.evaluations for b in found]
+    print(
+        f"{preset:<22} {' '.join(settings)} {key}, {values.size:>4} points: "
+        f"{len(found)} boundaries in "
+        f"{seconds:.3f} s, {min(spent, default=0)}-{max(spent, default=0)} analyses each"
     )
 
 
@@ -250,6 +267,9 @@ def main() -> None:
         per_point(
             "ground-resonance-IIB", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat
         )
+        boundaries("air-resonance-IIA", "rotor.speed_ratio", np.linspace(0.5, 1.2, 36), args.repeat)
+        precone = ("flexbeam.precone=0.025",)  # [H79] Fig. 6: unstable at low pitch
+        boundaries("case-I", pitch, np.linspace(0.0, 0.3, 31), args.repeat, precone)
     # the criterion: a 400-point hub-fixed sweep, through the API and the command line
     parallel("nominal", pitch, np.linspace(0.0, 0.3, 400), args.repeat)
     command_line("nominal", f"{pitch}=0:0.3:400", args.repeat)
