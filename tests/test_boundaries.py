@@ -196,3 +196,18 @@ def test_cli_prints_and_writes_the_boundaries(capsys: Any) -> None:
     kinds = [(b["label"], b["kind"]) for b in document["boundaries"]]
     assert ("regressing lag", "onset") in kinds
     assert ("regressing lag", "recovery") in kinds
+
+
+def test_damping_plot_marks_the_boundaries(monkeypatch: pytest.MonkeyPatch) -> None:
+    from bearingless.plots import plot_damping
+
+    _patched(monkeypatch, _Damping(lambda theta: 10.0 * (theta - 0.1) * (theta - 0.2)))
+    result = sweep(load_config("nominal"), {"analysis.pitch": np.linspace(0.03, 0.27, 5)})
+    found = stability_boundaries(result)
+    fig = plot_damping(result, ["a"], boundaries=found)
+    (ax,) = fig.axes
+    markers = [ln for ln in ax.lines if ln.get_marker() == "o"]
+    assert len(markers) == 1
+    assert np.allclose(markers[0].get_xdata(), [0.1, 0.2], atol=1e-7)
+    assert np.allclose(markers[0].get_ydata(), 0.0)
+    assert markers[0].get_color() == ax.lines[0].get_color()  # the track's colour

@@ -210,7 +210,9 @@ def _sweep_table(result: Any, source: str, seconds: float) -> str:
     return "\n".join(lines)
 
 
-def _plot_sweep(path: Path, result: Any, modes: Sequence[str] | None) -> None:
+def _plot_sweep(
+    path: Path, result: Any, modes: Sequence[str] | None, boundaries: Sequence[Any] = ()
+) -> None:
     from .plots import plot_damping, plot_stability_map
 
     if result.grid and len(result.shape) == 2:
@@ -218,7 +220,7 @@ def _plot_sweep(path: Path, result: Any, modes: Sequence[str] | None) -> None:
     elif result.grid:
         raise _UsageError(f"--plot: a grid of {len(result.shape)} keys has no plot; vary 1 or 2")
     else:
-        fig = plot_damping(result, modes)
+        fig = plot_damping(result, modes, boundaries=boundaries)
     try:
         fig.savefig(path)
     except (OSError, ValueError) as error:
@@ -288,13 +290,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.out is not None:
         _write_sweep(args.out, result)
         _say(f"wrote {args.out}")
-    if args.plot is not None and result.converged.any():
-        _plot_sweep(args.plot, result, args.mode)
     boundaries = None
     if args.boundaries and result.converged.any():
         from .boundaries import stability_boundaries
 
         boundaries = stability_boundaries(result)
+    if args.plot is not None and result.converged.any():
+        _plot_sweep(args.plot, result, args.mode, boundaries or ())
     if args.json:
         from .sweepio import sweep_document
 

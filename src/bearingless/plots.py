@@ -36,6 +36,7 @@ from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from .boundaries import Boundary
 from .errors import BearinglessError
 from .sweep import describe_key
 from .sweepresult import MAX_PER_REV, SweepResult, Track
@@ -150,6 +151,7 @@ def plot_damping(
     line: int = 0,
     max_per_rev: float = MAX_PER_REV,
     ax: Axes | None = None,
+    boundaries: Sequence[Boundary] = (),
     **style: Any,
 ) -> Figure:
     r"""Plot the decay rate :math:`\sigma` of tracked modes against a swept key.
@@ -171,6 +173,10 @@ def plot_damping(
     ax
         Axes to draw on (default: a new figure); call again with the same axes to
         overlay the curves of several sweeps, as the paper's figures do.
+    boundaries
+        Located crossings of ``sigma = 0``
+        (:func:`bearingless.boundaries.stability_boundaries`): each of a plotted
+        track is marked on the zero line in the track's colour.
     **style
         Passed to ``Axes.plot`` (``color``, ``linestyle``, ...).
 
@@ -185,7 +191,14 @@ def plot_damping(
     name = result.keys[0]
     for track, label in zip(tracks, _names(tracks, names), strict=True):
         x, name = _x(result, track, key)
-        ax.plot(x, track.sigma, label=label, **style)
+        (curve,) = ax.plot(x, track.sigma, label=label, **style)
+        at = [
+            b.values[name]
+            for b in boundaries
+            if b.label == track.label and b.line == track.line and b.error is None
+        ]
+        if at:
+            ax.plot(at, np.zeros(len(at)), "o", mfc="none", color=curve.get_color())
     ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set_xlabel(parameter_label(name))
     ax.set_ylabel(_SIGMA_LABEL)
