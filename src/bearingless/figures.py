@@ -288,7 +288,8 @@ def render_figure(data: FigureData) -> Any:
     -------
     matplotlib.figure.Figure
         In the paper's style (:func:`bearingless.plots.plot_damping`), titled with the
-        figure number and the paper's caption.
+        figure number and the paper's caption; the located stability boundaries
+        marked on the zero line.
     """
     from .plots import plot_damping
 
@@ -299,7 +300,14 @@ def render_figure(data: FigureData) -> Any:
     for c in data.drawn:
         assert c.result is not None
         assert c.track is not None
-        fig = plot_damping(c.result, [c.track], key=data.figure.key, names=[c.curve.name], ax=ax)
+        fig = plot_damping(
+            c.result,
+            [c.track],
+            key=data.figure.key,
+            names=[c.curve.name],
+            ax=ax,
+            boundaries=c.boundaries,
+        )
         ax = fig.axes[0]
     assert fig is not None
     assert ax is not None
