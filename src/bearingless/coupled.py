@@ -352,12 +352,14 @@ def fixed_frame_labels(modes: Modes, b: int) -> Modes:
         for n in names
     ]
     keys = sorted(set(group), key=group.index)
+    first = [group.index(key) for key in keys]  # a group's first coordinate names it
+    member = np.zeros((len(names), len(keys)))
+    member[np.arange(len(names)), [keys.index(g) for g in group]] = 1.0
+    # the share of each group in each mode; the first largest wins (a group has at
+    # most three members, so the sums do not depend on their order but at a tie)
+    tops = np.argmax(modes.participation @ member, axis=1)
     for j in range(len(modes)):
-        share = {key: 0.0 for key in keys}
-        for g, p in zip(group, modes.participation[j], strict=True):
-            share[g] += float(p)
-        top = max(keys, key=lambda key: share[key])
-        dom = next(n for n, g in zip(names, group, strict=True) if g == top)
+        dom = names[first[int(tops[j])]]
         if dom in fixed:
             raw.append(fixed[dom])
             continue
