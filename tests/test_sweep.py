@@ -29,7 +29,7 @@ import bearingless.sweep
 from bearingless.config import Config, load_config
 from bearingless.errors import ConfigError, ConvergenceError, NotImplementedAnalysisError
 from bearingless.modes import Modes, second_order_modes
-from bearingless.sweep import SweepProgress, SweepResult, describe_key, sweep
+from bearingless.sweep import REFINE_POINTS, SweepProgress, SweepResult, describe_key, sweep
 from bearingless.sweepio import read_sweep
 
 
@@ -313,7 +313,8 @@ def test_tracks_follow_a_crossing_and_refine_with_interpolated_values(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     # uncoupled: omega_a = p crosses omega_b = 2 at theta_0.75 = 0.1 (between two points);
-    # refinement of the swapping step analyses intermediate pitches (cold starts)
+    # refinement of the swapping step analyses intermediate pitches: each step's three
+    # points one chain, the first from a cold start, each later one from the one before
     fake = _Fake(coupling=0.0)
     monkeypatch.setattr(bearingless.sweep, "analyze", fake)
     values = np.linspace(0.01, 0.21, 5)
@@ -324,7 +325,10 @@ def test_tracks_follow_a_crossing_and_refine_with_interpolated_values(
     assert np.nanmin(a.mac) > 0.999
     refined = [cfg.analysis.pitch for cfg, guess in fake.calls[5:]]
     assert refined
-    assert all(guess is None for _, guess in fake.calls[5:])
+    assert len(refined) % REFINE_POINTS == 0
+    for k, (_, guess) in enumerate(fake.calls[5:]):
+        chained = None if k % REFINE_POINTS == 0 else 1.0 + 10.0 * refined[k - 1]
+        assert guess == chained, (k, guess, refined)
     assert all(0.06 < x < 0.11 for x in refined)
     assert result.tracking[0].refined
 

@@ -35,7 +35,8 @@ How a sweep runs
   tracked through the converged points by eigenvector correlation
   (:func:`bearingless.tracking.track`); an ambiguous step, or one across which two
   modes swap their frequency order, is refined by analysing intermediate parameter
-  values (cold starts, so again independent of the execution).
+  values (each step's points a chain of their own from a cold start, so again
+  independent of the execution).
 
 The keys, points and chunks of a sweep and the checks of a ``resume`` are in
 :mod:`bearingless._sweep_plan` (:func:`describe_key` is re-exported here), the limit of
@@ -262,16 +263,22 @@ class _Refinement:
 
 
 def _run_refinement(task: _Refinement) -> list[Modes] | None:
-    """Analyse the intermediate points from cold starts (None: one of them failed)."""
+    """Analyse the intermediate points in order (None: one of them failed).
+
+    The first starts cold, each later one from the one before: the task's own chain,
+    the same wherever it runs.
+    """
     got: list[Modes] = []
+    previous: StabilityResult | None = None
     with _single_threaded_blas():
         for settings in task.settings:
             try:
-                got.append(analyze(_configured(task.cfg, settings)).modes)
+                previous = analyze(_configured(task.cfg, settings), guess=previous)
             except NotImplementedAnalysisError:
                 raise
             except BearinglessError:  # no refinement where an intermediate point fails
                 return None
+            got.append(previous.modes)
     return got
 
 
