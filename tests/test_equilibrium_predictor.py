@@ -14,6 +14,7 @@ Oracles:
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 import pytest
@@ -172,3 +173,45 @@ def test_a_failed_prediction_falls_back_to_the_neighbour(monkeypatch: pytest.Mon
     for p, q in zip(result.points, expected.points, strict=True):
         scale = np.max(np.abs(q.modes.eigenvalues))
         assert_allclose(p.modes.eigenvalues, q.modes.eigenvalues, rtol=0, atol=1e-8 * scale)
+
+
+def test_grid_extrapolates_along_rows_and_columns_never_round_a_corner(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The parents of a point must lie on one line with it.
+
+    Grid 3 x 4 (precone x speed, the speed fastest), one chunk: a point inside a row
+    extrapolates along the row (2, then 3 parents); the start of a row along the column
+    (the starts of the previous rows). The second point of a row has the row's start as
+    parent, whose own parent is the previous row's start: the chain turns, so it starts
+    from its parent alone. Distances are in the scaled values: a step of 1/3 along a
+    row (4 speeds) and of 1/2 along the column (3 precones).
+    """
+    calls: dict[int, list[float]] = {}
+    real = sweep_module.extrapolate
+
+    def recording(history: list[Equilibrium], distances: Any) -> Equilibrium:
+        calls[len(calls)] = [float(d) for d in distances]
+        return real(history, distances)
+
+    monkeypatch.setattr(sweep_module, "extrapolate", recording)
+    vary = {"flexbeam.precone": [0.0, 0.01, 0.02], "rotor.speed_ratio": [0.9, 0.95, 1.0, 1.05]}
+    result = sweep(load_config("nominal"), vary, chunk_size=12)
+    assert result.converged.all()
+    # in order of the points: 0 cold, 1 parent only, 2 and 3 along row 0 (2, 3 parents);
+    # 4 (row start, one row above it) parent only, 5 turns the corner, 6 (2 parents),
+    # 7 (3 parents); 8 along the column (2 parents), 9 turns, 10 and 11 along row 2
+    third, half = 1.0 / 3.0, 0.5
+    expected = [
+        [third, 2 * third],  # point 2
+        [third, 2 * third, 3 * third],  # point 3
+        [third, 2 * third],  # point 6
+        [third, 2 * third, 3 * third],  # point 7
+        [half, 2 * half],  # point 8, along the column
+        [third, 2 * third],  # point 10
+        [third, 2 * third, 3 * third],  # point 11
+    ]
+    got = [calls[k] for k in sorted(calls)]
+    assert len(got) == len(expected)
+    for g, e in zip(got, expected, strict=True):
+        assert_allclose(g, e, rtol=1e-12)
