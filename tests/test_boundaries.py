@@ -211,3 +211,21 @@ def test_damping_plot_marks_the_boundaries(monkeypatch: pytest.MonkeyPatch) -> N
     assert np.allclose(markers[0].get_xdata(), [0.1, 0.2], atol=1e-7)
     assert np.allclose(markers[0].get_ydata(), 0.0)
     assert markers[0].get_color() == ax.lines[0].get_color()  # the track's colour
+
+
+def test_boundaries_of_a_sweep_read_back_from_its_file(tmp_path: Any) -> None:
+    """A file holds what the boundaries need: the same crossings as in memory."""
+    from bearingless.sweepio import read_sweep
+
+    cfg = load_config("air-resonance-IIA")
+    result = sweep(cfg, {"rotor.speed_ratio": np.linspace(0.5, 1.2, 4)})
+    path = tmp_path / "speeds.json"
+    result.write(path)
+    again = stability_boundaries(read_sweep(path))
+    here = stability_boundaries(result)
+    assert [(b.label, b.kind, b.bracket) for b in again] == [
+        (b.label, b.kind, b.bracket) for b in here
+    ]
+    for a, b in zip(again, here, strict=True):
+        # the file keeps every eigenvalue and vector exactly (JSON floats round-trip)
+        assert a.position == b.position
