@@ -40,7 +40,7 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,7 +49,9 @@ import scipy.optimize
 
 from ._sweep_plan import Link, _configured, _make_plan, _Plan, _row_settings
 from .analysis import StabilityResult, analyze
+from .config import Config
 from .errors import BearinglessError, ConfigError, NotImplementedAnalysisError
+from .io import jsonable
 from .modes import Modes
 from .sweepresult import SweepResult, Track, _modes_at
 from .tracking import assignment
@@ -117,22 +119,23 @@ class Boundary:
         dict
             Every attribute; the eigenvalue as ``sigma`` and ``omega``.
         """
-        finite = math.isfinite(self.eigenvalue.real)
-        return {
+        record = {
             "label": self.label,
             "line": self.line,
             "kind": self.kind,
-            "bracket": list(self.bracket),
+            "bracket": self.bracket,
             "position": self.position,
-            "values": dict(self.values),
-            "sigma": -self.eigenvalue.real if finite else None,
-            "omega": self.eigenvalue.imag if finite else None,
-            "frequency_per_rev": self.frequency_per_rev if finite else None,
+            "values": self.values,
+            "sigma": -self.eigenvalue.real,
+            "omega": self.eigenvalue.imag,
+            "frequency_per_rev": self.frequency_per_rev,
             "rotor_speed": self.rotor_speed,
-            "residual": self.residual if math.isfinite(self.residual) else None,
+            "residual": self.residual,
             "evaluations": self.evaluations,
             "error": self.error,
         }
+        result: dict[str, Any] = jsonable(record)  # NaN (not found) as null
+        return result
 
 
 def stability_boundaries(
@@ -174,7 +177,7 @@ def stability_boundaries(
     if not (isinstance(xtol, float | int) and 0.0 < xtol < 0.5):
         raise ConfigError(f"xtol = {xtol!r}: must be a number in (0, 0.5)")
     plan = _plan_of(result, dict(link or {}))
-    rows = plan.rows()
+    settings = [_row_settings(plan, row) for row in plan.rows()]
     out: list[Boundary] = []
     chosen = result.tracks if tracks is None else tracks
     for track in chosen:
@@ -188,7 +191,7 @@ def stability_boundaries(
             before, after = float(sigma[p]), float(sigma[p + 1])
             if (before > 0.0) == (after > 0.0):
                 continue
-            out.append(_locate(plan, rows[track.line], result, track, p, float(xtol)))
+            out.append(_locate(plan.cfg, settings[track.line], result, track, p, float(xtol)))
     return tuple(out)
 
 
@@ -210,22 +213,30 @@ def _plan_of(result: SweepResult, link: dict[str, Link]) -> _Plan:
 
 
 def _locate(
-    plan: _Plan, row: range, result: SweepResult, track: Track, p: int, xtol: float
+    cfg: Config,
+    settings_at: Callable[[float], dict[str, Any]],
+    result: SweepResult,
+    track: Track,
+    p: int,
+    xtol: float,
 ) -> Boundary:
-    """Find the crossing between the track's points ``p`` and ``p + 1``."""
+    """Find the crossing between the track's points ``p`` and ``p + 1``.
+
+    ``settings_at`` gives the varied and linked values at a fractional point of the
+    track's row.
+    """
     a, b = int(track.points[p]), int(track.points[p + 1])
     ends = _modes_at(result.points, [a, b])
     index = [_index_of(ends[k], track.eigenvalues[p + k]) for k in (0, 1)]
     sigma_ends = (float(track.sigma[p]), float(track.sigma[p + 1]))
-    settings_at = _row_settings(plan, row)
     found: dict[float, tuple[complex, float]] = {}
-    last: list[StabilityResult] = []
+    last: StabilityResult | None = None
 
     def mode_at(x: float) -> tuple[complex, float]:
+        nonlocal last
         if x not in found:
             k = 0 if x - a <= b - x else 1  # the nearer end names the mode
-            res = analyze(_configured(plan.cfg, settings_at(x)), guess=last[-1] if last else None)
-            last[:] = [res]
+            last = res = analyze(_configured(cfg, settings_at(x)), guess=last)
             j = int(assignment(ends[k], res.modes).target[index[k]])
             if j < 0:
                 raise BearinglessError(f"the mode has no partner at point {x:.6g}")
