@@ -201,10 +201,11 @@ def _describe(
         for b in located:
             side = "below" if b.kind == "recovery" else "above"
             crossings.append(f"{sym} = {b.values[key]:.4g}{unit} (unstable {side})")
-    for i in [] if located else np.flatnonzero(np.sign(s[:-1]) * np.sign(s[1:]) < 0).tolist():
-        xc = x[i] - s[i] * (x[i + 1] - x[i]) / (s[i + 1] - s[i])
-        side = "below" if s[i] < 0 else "above"
-        crossings.append(f"{sym} ≈ {_number(float(xc))}{unit} (unstable {side})")
+    else:
+        for i in np.flatnonzero(np.sign(s[:-1]) * np.sign(s[1:]) < 0).tolist():
+            xc = x[i] - s[i] * (x[i + 1] - x[i]) / (s[i + 1] - s[i])
+            side = "below" if s[i] < 0 else "above"
+            crossings.append(f"{sym} ≈ {_number(float(xc))}{unit} (unstable {side})")
     if crossings:
         text += "; σ = 0 at " + ", ".join(crossings)
     elif np.all(s < 0):
