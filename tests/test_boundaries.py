@@ -208,6 +208,7 @@ def test_damping_plot_marks_the_boundaries(monkeypatch: pytest.MonkeyPatch) -> N
     (ax,) = fig.axes
     markers = [ln for ln in ax.lines if ln.get_marker() == "o"]
     assert len(markers) == 1
+    # the located crossings: xtol 1e-6 of the 0.06 step, 6e-8 in theta
     assert np.allclose(markers[0].get_xdata(), [0.1, 0.2], atol=1e-7)
     assert np.allclose(markers[0].get_ydata(), 0.0)
     assert markers[0].get_color() == ax.lines[0].get_color()  # the track's colour

@@ -214,4 +214,4 @@ def test_grid_extrapolates_along_rows_and_columns_never_round_a_corner(
     got = [calls[k] for k in sorted(calls)]
     assert len(got) == len(expected)
     for g, e in zip(got, expected, strict=True):
-        assert_allclose(g, e, rtol=1e-12)
+        assert_allclose(g, e, rtol=1e-12)  # sums of scaled differences: round-off
