@@ -126,13 +126,13 @@ def _blade_rows(
     psi_k = np.repeat(np.asarray(azimuths, dtype=float), n)
     motion, hub, R, V = model.hub_motion(psi_k, tile(z), tile(zd), tile(zdd))
     lam: Array | float = eq.inflow_ratio
-    inflow: dict[str, Array] = {}
+    gradient: Array | None = None
     if n > 30:
         nu = np.zeros((n, 3), complex)
         nu[30:] += 1j * _H * np.eye(3)
-        d_lam, inflow["inflow_gradient"] = inflow_field(psi_k, tile(nu))
+        d_lam, gradient = inflow_field(psi_k, tile(nu))
         lam = eq.inflow_ratio + d_lam
-    loads = blade_loads(rotor, tile(q), tile(qd), tile(qdd), eq.control_input, lam, hub, **inflow)
+    loads = blade_loads(rotor, tile(q), tile(qd), tile(qdd), eq.control_input, lam, hub, gradient)
     L = np.concatenate([loads.force, loads.moment], axis=1).imag / _H  # (nk n, 6)
     dL = np.swapaxes(L.reshape(nk, n, 6), 1, 2)
     dQ, _ = _body_work(loads, R, V, motion.W, nk, n)

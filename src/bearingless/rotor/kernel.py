@@ -225,6 +225,7 @@ def evaluate(
     inflow_ratio: Array | float,
     hub: HubMotion | None,
     inflow_gradient: Array | None,
+    control_rates: tuple[Array | float, Array | float] | None = None,
 ) -> tuple[Array, Array, Array]:
     """Return the loads, pose and section angles of attack of a batch of blade states.
 
@@ -243,6 +244,10 @@ def evaluate(
         Hub-frame motion; ``None`` for a hub fixed in space.
     inflow_gradient
         ``(g1, g2)`` of the linear inflow [-], shape (2,) or (n, 2); ``None`` for zero.
+    control_rates
+        The control input's time rate and acceleration [/s, /s^2], each of shape ``()``
+        or ``(n,)``; ``None`` for a constant input. They move the blade only when the
+        input is the blade built-in pitch (its rotation about the blade span axis).
 
     Returns
     -------
@@ -258,6 +263,8 @@ def evaluate(
         parts += [hub.angular_acceleration, hub.gravity]
     if inflow_gradient is not None:
         parts.append(inflow_gradient)
+    if control_rates is not None:
+        parts += list(control_rates)
     real = np.result_type(*parts).kind != "c"
     dtype = np.complex128  # also for real input (module docstring)
     n = q.shape[0]
@@ -267,12 +274,16 @@ def evaluate(
     c = np.asarray(control_input, dtype=dtype)
     lam = np.asarray(inflow_ratio, dtype=dtype)
     grad = None if inflow_gradient is None else np.asarray(inflow_gradient, dtype=dtype)
+    rates = tuple(np.asarray(r, dtype=dtype) for r in control_rates or ())
     per_row = c.ndim > 0 or lam.ndim > 0 or (grad is not None and grad.ndim == 2)
-    u = np.zeros((n if per_row else 1, 4), dtype=dtype)
+    per_row = per_row or any(r.ndim > 0 for r in rates)
+    u = np.zeros((n if per_row else 1, 6), dtype=dtype)
     u[:, 0] = c
     u[:, 1] = lam
     if grad is not None:
         u[:, 2:4] = grad
+    if rates:
+        u[:, 4], u[:, 5] = rates
     rows = constants.hover if hub is None else hub_rows(hub, n, dtype)
     vectors = np.empty((len(VECTORS), n, 3), dtype=dtype)
     matrices = np.empty((len(MATRICES), n, 3, 3), dtype=dtype)
@@ -512,9 +523,10 @@ def _blade_loads(
 ) -> None:
     """Fill ``vectors``, ``matrices`` and ``angles`` (see :func:`evaluate`) for each row of ``q``.
 
-    ``u`` (1 or n, 4) holds the control input, the inflow ratio and the inflow gradient
-    of each row, ``hub`` (1 or n, 15) the hub motion; ``springs`` and ``links`` are the
-    packed elements of the pitch-control system (:func:`pack`).
+    ``u`` (1 or n, 6) holds the control input, the inflow ratio, the inflow gradient and
+    the control input's rate and acceleration of each row, ``hub`` (1 or n, 15) the hub
+    motion; ``springs`` and ``links`` are the packed elements of the pitch-control
+    system (:func:`pack`).
     """
     n = q.shape[0]
     if n == 0:
@@ -560,6 +572,13 @@ def _blade_loads(
             _scale(td, (-sz * cb * zd - cz * sb * bd, cz * cb * zd - sz * sb * bd, cb * bd)),
         )
         alpha_rel = _add(_mv(H, (qdd[i, 3], qdd[i, 4], qdd[i, 5])), Hdot_ad)
+        if input_is_blade_pitch and (u[iu, 4] != 0.0 or u[iu, 5] != 0.0):
+            # a time-varying blade pitch theta_b (cyclic, case I) turns the blade about
+            # its own span axis e1 = C[:, 0] relative to the flexbeam tip (blade.blade_pose)
+            e1 = (C[0, 0], C[1, 0], C[2, 0])
+            spin = _scale(u[iu, 4], e1)
+            alpha_rel = _add(_add(alpha_rel, _scale(u[iu, 5], e1)), _cross(omega_rel, spin))
+            omega_rel = _add(omega_rel, spin)
         r = _add(tip0, (q[i, 0], q[i, 1], q[i, 2]))
         rd = (qd[i, 0], qd[i, 1], qd[i, 2])
         rdd = (qdd[i, 0], qdd[i, 1], qdd[i, 2])

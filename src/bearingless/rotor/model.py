@@ -15,13 +15,16 @@ readable reference.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 from numpy.typing import NDArray
 
 from ..flexbeam import FlexbeamProperties
+from ..frames import cross
 from .airloads import AirloadModel, aerodynamic_loads, airload_model, section_angles_of_attack
 from .blade import (
     BladeModel,
@@ -203,6 +206,7 @@ def blade_loads(
     inflow_ratio: Array | float,
     hub: HubMotion | None = None,
     inflow_gradient: Array | None = None,
+    control_rates: tuple[Array | float, Array | float] | None = None,
 ) -> BladeLoads:
     """Return all loads on the blades except the flexbeam's, for a batch of states.
 
@@ -226,6 +230,11 @@ def blade_loads(
     inflow_gradient
         Linear inflow gradient ``(g1, g2)`` [-] (:mod:`bearingless.rotor.airloads`), shape (2,) or
         (n, 2); ``None`` for uniform inflow.
+    control_rates
+        Time rate and acceleration of the control input [/s, /s^2] (a cyclic input in
+        forward flight), each of shape ``()`` or ``(n,)``; ``None`` for a constant input.
+        In case I the blade then turns about its span axis relative to the flexbeam tip
+        (``docs/theory.md`` 16.2).
 
     Returns
     -------
@@ -234,7 +243,7 @@ def blade_loads(
         or complex128 arrays (complex when any input is).
     """
     v, m, alpha = evaluate(
-        rotor.kernel, q, qd, qdd, control_input, inflow_ratio, hub, inflow_gradient
+        rotor.kernel, q, qd, qdd, control_input, inflow_ratio, hub, inflow_gradient, control_rates
     )
     pose = BladePose(
         tip=v[6],
@@ -268,6 +277,7 @@ def blade_loads_reference(
     inflow_ratio: Array | float,
     hub: HubMotion | None = None,
     inflow_gradient: Array | None = None,
+    control_rates: tuple[Array | float, Array | float] | None = None,
 ) -> BladeLoads:
     """Return :func:`blade_loads` by whole-batch numpy operations: the readable reference.
 
@@ -285,6 +295,8 @@ def blade_loads_reference(
         Hub-frame motion; ``None`` for a hub fixed in space.
     inflow_gradient
         Linear inflow gradient ``(g1, g2)`` [-], shape (2,) or (n, 2); ``None`` for zero.
+    control_rates
+        Time rate and acceleration of the control input [/s, /s^2]; ``None`` for zero.
 
     Returns
     -------
@@ -303,6 +315,16 @@ def blade_loads_reference(
     hub = hover_hub(model) if hub is None else hub
     system = rotor.control.system
     pose = blade_pose(model, q, qd, qdd, system.blade_pitch(control_input))
+    if control_rates is not None and system.input_is_blade_pitch:
+        # the blade turns at theta_b' about its span axis e1 relative to the flexbeam tip
+        e1 = pose.C_hub_blade[..., :, 0]
+        rate, acceleration = (np.asarray(r)[..., None] for r in control_rates)
+        spin = rate * e1
+        pose = dataclasses.replace(
+            pose,
+            omega_rel=pose.omega_rel + spin,
+            alpha_rel=pose.alpha_rel + acceleration * e1 + cross(pose.omega_rel, spin),
+        )
     F, M = inertia_gravity_loads(model, pose, hub)
     Fa, Ma = aerodynamic_loads(model, rotor.airloads, pose, hub, inflow_ratio, inflow_gradient)
     Fc, Mc = control_loads(model, system, pose, control_input)
