@@ -383,15 +383,25 @@ class _Problem:
 
 @dataclass(frozen=True, slots=True)
 class _Iterate:
-    """Residual, Jacobian and what they came from at one Newton iterate."""
+    """Residual of the collocation equations at one Newton iterate and what it came from.
+
+    With the derivatives the Jacobian is assembled from (:func:`_jacobian`).
+    """
 
     R: Array
-    J: Array
     flexbeam: tuple[FlexbeamSolution, ...]
     thrust: float
     moments: tuple[float, float]
     pitch: float
     alpha: Array  #: angles of attack (N, G) at the azimuths [rad]
+    G: Array  #: d R_k / d q_k at fixed rates, (N, 6, 6)
+    Cr: Array  #: d R_k / d q'_k, (N, 6, 6)
+    Mr: Array  #: d R_k / d q''_k, (N, 6, 6)
+    dc: Array  #: d R_k / d c, (N, 6)
+    dlam: Array  #: d R_k / d lambda_i, (N, 6)
+    #: complex-step derivatives of the mean pitch, hub roll and pitch moments and mean
+    #: thrust rows, weighted per azimuth, (4, N, _ROWS)
+    extra: Array
 
 
 def _problem(rotor: RotorModel) -> _Problem:
@@ -431,15 +441,19 @@ def _residual(
     D: Array,
     flexbeam_start: tuple[FlexbeamSolution | None, ...],
 ) -> _Iterate:
-    """Return the residual and exact Jacobian of the collocation equations at ``x``."""
+    """Return the residual of the collocation equations at ``x`` and its derivatives.
+
+    One batch of blade loads (``_ROWS`` complex-step rows per azimuth) and a flexbeam
+    pose solve per azimuth; where an azimuth's pose and start equal the previous
+    azimuth's (every azimuth of a start from hover), its solution is reused.
+    """
     rotor, model = p.rotor, p.rotor.blade
     N = psi.size
     n6 = _N * N
     Omega = model.rotor_speed
     q = x[:n6].reshape(N, _N)
     c0, t1c, t1s, lam = x[n6:]
-    D1, D2 = Omega * D, Omega**2 * (D @ D)
-    qd, qdd = D1 @ q, D2 @ q
+    qd, qdd = (Omega * D) @ q, (Omega**2 * (D @ D)) @ q
     cos, sin = np.cos(psi), np.sin(psi)
     control = c0 + p.gain * (t1c * cos + t1s * sin)
     # one batch: _ROWS complex-step rows per azimuth
@@ -452,7 +466,7 @@ def _residual(
     loads = blade_loads(rotor, Q, QD, QDD, C, LAM, hub)
     L = np.concatenate([loads.force, loads.moment], axis=1).reshape(N, _ROWS, 6)
     H = loads.pose.H.reshape(N, _ROWS, 3, 3)
-    C_el = loads.pose.C_el.reshape(N, _ROWS, 3, 3)
+    C_el = loads.pose.C_el.reshape(N, _ROWS, 3, 3)[:, 0].real
     # moment about the hub center of the loads on the blade (= the flexbeam's root
     # moment at the solution), and the thrust and pitch, all complex-step batches
     r_P = loads.pose.tip
@@ -461,105 +475,147 @@ def _residual(
     pitch = pitch_075(loads.pose).reshape(N, _ROWS)
     alpha = loads.angle_of_attack.reshape(N, _ROWS, -1)[:, 0].real
 
-    n = n6 + 4
-    R = np.zeros(n)
-    J = np.zeros((n, n))
-    G = np.zeros((N, _N, _N))  # d R_k / d q_k at fixed rates
-    Cr = np.zeros((N, _N, _N))  # d R_k / d q'_k
-    Mr = np.zeros((N, _N, _N))  # d R_k / d q''_k
-    solutions = []
+    solutions: list[FlexbeamSolution] = []
     cfg = rotor.cfg
     for k in range(N):
-        fb = solve_tip_pose(
-            rotor.flexbeam,
-            q[k, TRANSLATION].copy(),
-            np.ascontiguousarray(C_el[k, 0].real),
-            guess=flexbeam_start[k],
-            steps=cfg.solver.flexbeam_steps,
-            tol=p.tol_flexbeam,
-            max_iter=cfg.solver.max_iterations,
+        u_k = q[k, TRANSLATION]
+        if (
+            k > 0
+            and flexbeam_start[k] is flexbeam_start[k - 1]
+            and np.array_equal(u_k, q[k - 1, TRANSLATION])
+            and np.array_equal(C_el[k], C_el[k - 1])
+        ):
+            solutions.append(solutions[-1])  # the same pose from the same start
+            continue
+        solutions.append(
+            solve_tip_pose(
+                rotor.flexbeam,
+                u_k.copy(),
+                np.ascontiguousarray(C_el[k]),
+                guess=flexbeam_start[k],
+                steps=cfg.solver.flexbeam_steps,
+                tol=p.tol_flexbeam,
+                max_iter=cfg.solver.max_iterations,
+            )
         )
-        solutions.append(fb)
-        K_tip = tip_stiffness(fb)
-        T = np.eye(_N)
-        T[ROTATION, ROTATION] = H[k, 0].real
-        unbalance = L[k, 0].real - np.concatenate((fb.tip_force, fb.tip_moment))
-        rows = slice(_N * k, _N * (k + 1))
-        R[rows] = T.T @ unbalance
-        dL = L[k].imag.T / _H  # (6, _ROWS)
-        G[k] = T.T @ (dL[:, :_N] - K_tip @ T)
-        G[k][ROTATION, ROTATION] += (unbalance[ROTATION] @ H[k, 3:6].imag).T / _H
-        Cr[k] = T.T @ dL[:, _N : 2 * _N]
-        Mr[k] = T.T @ dL[:, 2 * _N : 3 * _N]
-        dc = T.T @ dL[:, _CONTROL_ROW]
-        J[rows, n6 + _C0] = dc
-        J[rows, n6 + _T1C] = dc * p.gain * cos[k]
-        J[rows, n6 + _T1S] = dc * p.gain * sin[k]
-        J[rows, n6 + _LAM] = T.T @ dL[:, _INFLOW_ROW]
-    J[:n6, :n6] = _assemble(G, Cr, Mr, D1, D2)
+    K_tip = np.array([tip_stiffness(fb) for fb in solutions])
+    tip_loads = np.array([np.concatenate((fb.tip_force, fb.tip_moment)) for fb in solutions])
+    T = np.tile(np.eye(_N), (N, 1, 1))
+    T[:, ROTATION, ROTATION] = H[:, 0].real
+    TT = T.transpose(0, 2, 1)
+    unbalance = L[:, 0].real - tip_loads
+    R = np.zeros(n6 + 4)
+    R[:n6] = (TT @ unbalance[:, :, None]).ravel()
+    TdL = TT @ (L.imag.transpose(0, 2, 1) / _H)  # (N, 6, _ROWS)
+    G = TdL[:, :, :_N] - TT @ K_tip @ T
+    # the change of T^T with the rotation coordinates
+    G[:, ROTATION, ROTATION] += (
+        np.einsum("ka,kiaj->kji", unbalance[:, ROTATION], H[:, 3:6].imag) / _H
+    )
 
-    def row(batch: Array, weights: Array) -> tuple[float, Array]:
-        """Value and gradient of sum_k w_k f_k for a complex-step batch f (N, _ROWS)."""
-        value = float(weights @ batch[:, 0].real)
-        d = batch.imag / _H * weights[:, None]
-        grad = np.zeros(n)
-        grad[:n6] = (
-            d[:, :_N].ravel()
-            + (d[:, _N : 2 * _N].ravel() @ np.kron(D1, np.eye(_N)))
-            + (d[:, 2 * _N : 3 * _N].ravel() @ np.kron(D2, np.eye(_N)))
-        )
-        dc = d[:, _CONTROL_ROW]
-        grad[n6 + _C0] = dc.sum()
-        grad[n6 + _T1C] = p.gain * (dc * cos).sum()
-        grad[n6 + _T1S] = p.gain * (dc * sin).sum()
-        grad[n6 + _LAM] = d[:, _INFLOW_ROW].sum()
-        return value, grad
-
+    b = model.blades
     mean = np.full(N, 1.0 / N)
-    pitch_mean, J[n6 + _C0] = row(pitch, mean)
+    batches = np.stack(
+        [
+            pitch,
+            M_O[..., 0] * cos[:, None] - M_O[..., 1] * sin[:, None],
+            M_O[..., 0] * sin[:, None] + M_O[..., 1] * cos[:, None],
+            thrust,
+        ]
+    )
+    weights = np.stack([mean, b * mean, b * mean, mean])
+    pitch_mean, roll, pitch_m, thrust_mean = (weights * batches[:, :, 0].real).sum(axis=1)
     R[n6 + _C0] = pitch_mean - p.target
     # mean hub moments of b blades in the nonrotating axes (Eq. 16.4)
-    b = model.blades
-    roll, g_roll = row(M_O[..., 0] * cos[:, None] - M_O[..., 1] * sin[:, None], b * mean)
-    pitch_m, g_pitch = row(M_O[..., 0] * sin[:, None] + M_O[..., 1] * cos[:, None], b * mean)
     if p.trim == "zero_moment":
-        R[n6 + _T1C], J[n6 + _T1C] = roll, g_roll
-        R[n6 + _T1S], J[n6 + _T1S] = pitch_m, g_pitch
+        R[n6 + _T1C], R[n6 + _T1S] = roll, pitch_m
     else:
         R[n6 + _T1C] = t1c - p.cyclic[0]
         R[n6 + _T1S] = t1s - p.cyclic[1]
-        J[n6 + _T1C, n6 + _T1C] = J[n6 + _T1S, n6 + _T1S] = 1.0
-    thrust_mean, g_thrust = row(thrust, mean)
     if p.solve_inflow:
         # Glauert (Eq. 16.5): lambda_i sqrt(mu^2 + lambda^2) - C_T / 2
-        R_ = model.radius
-        norm = model.air_density * math.pi * R_**2 * (Omega * R_) ** 2
         lam_total = p.mu * math.tan(p.alpha_s) + lam
-        S = math.sqrt(p.mu**2 + lam_total**2)
-        R[n6 + _LAM] = lam * S - 0.5 * thrust_mean / norm
-        J[n6 + _LAM] = -0.5 * g_thrust / norm
-        J[n6 + _LAM, n6 + _LAM] += S + lam * lam_total / S
+        R[n6 + _LAM] = lam * math.sqrt(p.mu**2 + lam_total**2) - 0.5 * thrust_mean / _norm(p)
     else:
         R[n6 + _LAM] = lam - p.fixed_inflow
-        J[n6 + _LAM] = 0.0
-        J[n6 + _LAM, n6 + _LAM] = 1.0
     return _Iterate(
         R=R,
-        J=J,
         flexbeam=tuple(solutions),
-        thrust=thrust_mean,
-        moments=(roll, pitch_m),
-        pitch=pitch_mean,
+        thrust=float(thrust_mean),
+        moments=(float(roll), float(pitch_m)),
+        pitch=float(pitch_mean),
         alpha=alpha,
+        G=G,
+        Cr=TdL[:, :, _N : 2 * _N],
+        Mr=TdL[:, :, 2 * _N : 3 * _N],
+        dc=TdL[:, :, _CONTROL_ROW],
+        dlam=TdL[:, :, _INFLOW_ROW],
+        extra=batches.imag / _H * weights[:, :, None],
     )
+
+
+def _norm(p: _Problem) -> float:
+    r"""Return :math:`\rho \pi R^2 (\Omega R)^2`, the thrust of unit C_T [N]."""
+    model = p.rotor.blade
+    R_ = model.radius
+    return float(model.air_density * math.pi * R_**2 * (model.rotor_speed * R_) ** 2)
+
+
+def _jacobian(p: _Problem, x: Array, psi: Array, D: Array, it: _Iterate) -> Array:
+    r"""Return the exact Jacobian of the collocation equations at the iterate ``x``.
+
+    The blocks of the module docstring from the derivatives :func:`_residual` kept:
+    :math:`G_k\delta_{kj} + \Omega C_k D_{kj} + \Omega^2 M_k (D^2)_{kj}`, the control
+    and inflow columns, and the gradients of the pitch, moment and inflow rows.
+    """
+    N = psi.size
+    n6 = _N * N
+    n = n6 + 4
+    Omega = p.rotor.blade.rotor_speed
+    D1, D2 = Omega * D, Omega**2 * (D @ D)
+    cos, sin = np.cos(psi), np.sin(psi)
+    J = np.zeros((n, n))
+    J[:n6, :n6] = _assemble(it.G, it.Cr, it.Mr, D1, D2)
+    J[:n6, n6 + _C0] = it.dc.ravel()
+    J[:n6, n6 + _T1C] = (it.dc * (p.gain * cos)[:, None]).ravel()
+    J[:n6, n6 + _T1S] = (it.dc * (p.gain * sin)[:, None]).ravel()
+    J[:n6, n6 + _LAM] = it.dlam.ravel()
+    # gradients of sum_k w_k f_k for the weighted complex-step batches f (N, _ROWS)
+    d = it.extra
+    grad = np.zeros((4, n))
+    grad[:, :n6] = (
+        d[:, :, :_N]
+        + np.einsum("kj,rka->rja", D1, d[:, :, _N : 2 * _N])
+        + np.einsum("kj,rka->rja", D2, d[:, :, 2 * _N : 3 * _N])
+    ).reshape(4, n6)
+    dc = d[:, :, _CONTROL_ROW]
+    grad[:, n6 + _C0] = dc.sum(axis=1)
+    grad[:, n6 + _T1C] = p.gain * (dc * cos).sum(axis=1)
+    grad[:, n6 + _T1S] = p.gain * (dc * sin).sum(axis=1)
+    grad[:, n6 + _LAM] = d[:, :, _INFLOW_ROW].sum(axis=1)
+    g_pitch075, g_roll, g_pitch, g_thrust = grad
+    J[n6 + _C0] = g_pitch075
+    if p.trim == "zero_moment":
+        J[n6 + _T1C], J[n6 + _T1S] = g_roll, g_pitch
+    else:
+        J[n6 + _T1C, n6 + _T1C] = J[n6 + _T1S, n6 + _T1S] = 1.0
+    if p.solve_inflow:
+        lam = x[n6 + _LAM]
+        lam_total = p.mu * math.tan(p.alpha_s) + lam
+        S = math.sqrt(p.mu**2 + lam_total**2)
+        J[n6 + _LAM] = -0.5 * g_thrust / _norm(p)
+        J[n6 + _LAM, n6 + _LAM] += S + lam * lam_total / S
+    else:
+        J[n6 + _LAM, n6 + _LAM] = 1.0
+    return J
 
 
 def _assemble(G: Array, Cr: Array, Mr: Array, D1: Array, D2: Array) -> Array:
     """Return d R / d q of the collocation: block diagonal G plus the rate couplings."""
     N = G.shape[0]
     J = np.einsum("kab,kj->kajb", Cr, D1) + np.einsum("kab,kj->kajb", Mr, D2)
-    for k in range(N):
-        J[k, :, k, :] += G[k]
+    k = np.arange(N)
+    J[k, :, k, :] += G
     out: Array = J.reshape(N * _N, N * _N)
     return out
 
@@ -572,25 +628,53 @@ def _scales(p: _Problem, N: int) -> Array:
     return out
 
 
+@dataclass(frozen=True, slots=True)
+class _Solve:
+    """Newton's method at one truncation: the solution and the last residual evaluated."""
+
+    x: Array  #: the solution
+    #: the last residual evaluated: at ``x`` when ``verified``, else at the iterate
+    #: before the last Newton step (its flexbeam shapes start the next solves)
+    iterate: _Iterate
+    iterations: int  #: residual evaluations at this truncation [-]
+    residual: float  #: scaled residual at ``x`` (predicted when not ``verified``) [-]
+    verified: bool  #: the residual was evaluated at ``x``
+
+
 def _newton(
-    p: _Problem, x: Array, psi: Array, flexbeam_start: tuple[FlexbeamSolution | None, ...]
-) -> tuple[Array, _Iterate, int, float]:
+    p: _Problem,
+    x: Array,
+    psi: Array,
+    flexbeam_start: tuple[FlexbeamSolution | None, ...],
+    done: int = 0,
+) -> _Solve:
+    r"""Return Newton's solution of the collocation equations at the azimuths ``psi``.
+
+    Damped only to keep the blade angles' and cyclic's steps below 0.2 rad. In the
+    quadratic regime the last step is not checked here: once a full step leaves a
+    predicted residual :math:`r_k^3 / r_{k-1}^2` below ``tol / 100`` (and
+    :math:`r_k < \sqrt{tol}`), the stepped iterate is returned unverified, its flexbeam
+    shapes those of the iterate before; :func:`_verified` evaluates it where it is
+    the answer (the last truncation), saving the evaluation at a truncation that only
+    starts the next. ``done``: evaluations already spent on this truncation.
+    """
     cfg = p.rotor.cfg
     tol, max_iter = cfg.solver.tolerance, cfg.solver.max_iterations
     D = differentiation_matrix(psi.size)
     scale = _scales(p, psi.size)
     start = flexbeam_start
     res = math.inf
+    previous: float | None = None
     n6 = _N * psi.size
-    for iteration in range(1, max_iter + 1):
+    for iteration in range(done + 1, max_iter + 1):
         it = _residual(p, x, psi, D, start)
         start = it.flexbeam
         res = float(np.max(np.abs(it.R / scale)))
         logger.debug("periodic equilibrium, N = %d, iteration %d: %.3e", psi.size, iteration, res)
         if res < tol:
-            return x, it, iteration, res
+            return _Solve(x, it, iteration, res, True)
         try:
-            dx = np.linalg.solve(it.J, -it.R)
+            dx = np.linalg.solve(_jacobian(p, x, psi, D, it), -it.R)
         except np.linalg.LinAlgError as exc:
             raise ConvergenceError(
                 f"periodic equilibrium: singular Jacobian at iteration {iteration} "
@@ -598,12 +682,25 @@ def _newton(
             ) from exc
         angles = np.abs(dx[:n6].reshape(-1, _N)[:, ROTATION])
         largest = max(float(angles.max(initial=0.0)), abs(dx[n6 + _T1C]), abs(dx[n6 + _T1S]))
-        x = x + min(1.0, 0.2 / max(largest, 1e-300)) * dx
+        factor = min(1.0, 0.2 / max(largest, 1e-300))
+        x = x + factor * dx
+        if factor == 1.0 and previous is not None and iteration < max_iter:
+            predicted = res**3 / previous**2
+            if res < math.sqrt(tol) and predicted < 1e-2 * tol:
+                return _Solve(x, it, iteration, predicted, False)
+        previous = res
     raise ConvergenceError(
         f"periodic equilibrium did not converge in {max_iter} iterations with "
         f"{(psi.size - 1) // 2} harmonics at {_operating_point(p)} "
         f"(residual {res:.2e} > {tol:.0e})"
     )
+
+
+def _verified(p: _Problem, s: _Solve, psi: Array) -> _Solve:
+    """Return ``s`` with its residual evaluated at its solution (Newton goes on if needed)."""
+    while not s.verified:
+        s = _newton(p, s.x, psi, s.iterate.flexbeam, s.iterations)
+    return s
 
 
 def _operating_point(p: _Problem) -> str:
@@ -690,11 +787,18 @@ def solve_periodic_equilibrium(
             [np.tile(start.q, psi.size), [start.control_input, p.cyclic[0], p.cyclic[1], lam0]]
         )
         fb_start = (start.flexbeam,) * psi.size
-    x, it, iterations, res = _newton(p, x, psi, fb_start)
+    s = _newton(p, x, psi, fb_start)
     weights = np.array([1.0 / rotor.flexbeam.length] * 3 + [1.0] * 3)
+
+    def harmonic_change(x_new: Array, coefficients: Array) -> float:
+        new = _fourier(x_new[: x_new.size - 4].reshape(-1, _N))
+        padded = np.zeros_like(new)
+        padded[: coefficients.shape[0]] = coefficients
+        return float(np.max(np.abs(new - padded) * weights))
+
     change = math.inf
     while True:
-        coefficients = _fourier(x[: _N * psi.size].reshape(-1, _N))
+        coefficients = _fourier(s.x[: _N * psi.size].reshape(-1, _N))
         H_next = H + 2
         if H_next > MAX_HARMONICS:
             raise ConvergenceError(
@@ -704,16 +808,19 @@ def solve_periodic_equilibrium(
         psi_next = _azimuths(H_next)
         q_next = _evaluate_fourier(coefficients, psi_next)
         nearest = np.rint(psi_next / (2.0 * np.pi) * psi.size).astype(int) % psi.size
-        x_next = np.concatenate([q_next.ravel(), x[_N * psi.size :]])
-        fb_next = tuple(it.flexbeam[j] for j in nearest)
-        x_next, it_next, iterations, res = _newton(p, x_next, psi_next, fb_next)
-        new = _fourier(x_next[: _N * psi_next.size].reshape(-1, _N))
-        padded = np.zeros_like(new)
-        padded[: coefficients.shape[0]] = coefficients
-        change = float(np.max(np.abs(new - padded) * weights))
-        H, psi, x, it = H_next, psi_next, x_next, it_next
+        x_next = np.concatenate([q_next.ravel(), s.x[_N * psi.size :]])
+        fb_next = tuple(s.iterate.flexbeam[j] for j in nearest)
+        s_next = _newton(p, x_next, psi_next, fb_next)
+        change = harmonic_change(s_next.x, coefficients)
+        if change < HARMONIC_TOLERANCE:
+            # the answer: its residual evaluated at it (Newton goes on if that is not
+            # below tol), which the truncations before did not need (_newton)
+            s_next = _verified(p, s_next, psi_next)
+            change = harmonic_change(s_next.x, coefficients)
+        H, psi, s = H_next, psi_next, s_next
         if change < HARMONIC_TOLERANCE:
             break
+    x, it = s.x, s.iterate
     n6 = _N * psi.size
     c0, t1c, t1s, lam = (float(v) for v in x[n6:])
     return PeriodicEquilibrium(
@@ -730,8 +837,8 @@ def solve_periodic_equilibrium(
         advance_ratio=p.mu,
         shaft_angle=p.alpha_s,
         trim=p.trim,
-        iterations=iterations,
-        residual=res,
+        iterations=s.iterations,
+        residual=s.residual,
         harmonic_change=change,
         flexbeam=it.flexbeam,
         # the forward-flow part only (loading.forward_flow; docs/theory.md 16.5)
