@@ -391,7 +391,7 @@ def count_integrations(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     integrate = kernel.integrate_segments
 
     def counted(*args: object) -> None:
-        count[0 if args[12] or args[13] else 1] += 1
+        count[0 if args[9] or args[10] else 1] += 1  # moment_dirs, force_dirs
         integrate(*args)  # type: ignore[arg-type]
 
     monkeypatch.setattr(kernel, "integrate_segments", counted)

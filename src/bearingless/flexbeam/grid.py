@@ -10,7 +10,8 @@ of the nondimensional residuals. The shooting segments laid on the grid are
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -36,6 +37,9 @@ class Grid:
     ei_bending: float  #: min(EI_flap, EI_lag) along the span [N m^2]
     ea_nodes: Array  #: EA at the nodes [N], for the stretch check of every solution
     tip0: Array  #: undeformed tip l C0 e1 relative to the root [m]
+    #: the compliances at the stage points of each Runge-Kutta tableau used on this
+    #: grid, by the tableau's nodes ``c`` (:func:`bearingless.flexbeam.shooting.stage_compliances`)
+    stages: dict[bytes, Any] = field(default_factory=dict, compare=False, repr=False)
 
 
 @functools.lru_cache(maxsize=64)

@@ -65,6 +65,7 @@ __all__ = [
     "integrate_segments",
     "neighbour_start",
     "node_column",
+    "stage_compliances",
     "stiffness_rows",
     "tip_residual",
 ]
@@ -322,6 +323,54 @@ def integrate(
     ys
         (n + 1, 15) output: the state at nodes ``i0 .. i1``.
     """
+    _integrate(nodes, stage_compliances(nodes, seg, st, tab, c), A, b, i0, i1, y, F, Y, P, ys)
+
+
+@jit
+def stage_compliances(
+    nodes: FloatArray, seg: IntArray, st: FloatArray, tab: FloatArray, c: FloatArray
+) -> FloatArray:
+    """Return the compliances at every stage point of every step, shape (n, stages, 4).
+
+    ``1/EA, 1/GJ, 1/EI_flap, 1/EI_lag`` [1/N, 1/(N m^2)], the stiffness table linearly
+    interpolated at ``s_i + c_j h_i`` (arguments as :func:`integrate`): the same numbers
+    whichever state is integrated, so a grid computes them once for its tableau.
+    """
+    n = nodes.shape[0] - 1
+    ns = c.shape[0]
+    out = np.empty((n, ns, 4))
+    for i in range(n):
+        s0 = nodes[i]
+        h = nodes[i + 1] - s0
+        g = seg[i]
+        w0 = st[g]
+        dw = st[g + 1] - w0
+        for j in range(ns):
+            # stiffnesses at the stage point, linear between table stations
+            t = (s0 + c[j] * h - w0) / dw
+            for k in range(4):
+                out[i, j, k] = 1.0 / (tab[g, k] + t * (tab[g + 1, k] - tab[g, k]))
+    return out
+
+
+@jit
+def _integrate(
+    nodes: FloatArray,
+    comp: FloatArray,
+    A: FloatArray,
+    b: FloatArray,
+    i0: int,
+    i1: int,
+    y: FloatArray,
+    F: FloatArray,
+    Y: FloatArray,
+    P: FloatArray,
+    ys: FloatArray,
+) -> None:
+    """Integrate as :func:`integrate`, the compliances at the stage points given.
+
+    ``comp`` (n, stages, 4) from :func:`stage_compliances`.
+    """
     ns = b.shape[0]
     nd = Y.shape[0]
     K = np.empty((ns, N_STATE))
@@ -334,11 +383,7 @@ def integrate(
     Yf, Ytf, KYf = Y.reshape(nf), Yt.reshape(nf), KY.reshape((ns, nf))
     ys[i0, :] = y
     for i in range(i0, i1):
-        s0 = nodes[i]
-        h = nodes[i + 1] - s0
-        g = seg[i]
-        w0 = st[g]
-        dw = st[g + 1] - w0
+        h = nodes[i + 1] - nodes[i]
         for j in range(ns):
             yt[:] = y
             Ytf[:] = Yf
@@ -350,13 +395,8 @@ def integrate(
                         yt[e] += ha * K[q, e]
                     for e in range(nf):
                         Ytf[e] += ha * KYf[q, e]
-            # stiffnesses at the stage point, linear between table stations
-            t = (s0 + c[j] * h - w0) / dw
-            EA = tab[g, 0] + t * (tab[g + 1, 0] - tab[g, 0])
-            GJ = tab[g, 1] + t * (tab[g + 1, 1] - tab[g, 1])
-            EIf = tab[g, 2] + t * (tab[g + 1, 2] - tab[g, 2])
-            EIl = tab[g, 3] + t * (tab[g + 1, 3] - tab[g, 3])
-            _rhs(yt, Yt, F, P, 1.0 / EA, 1.0 / GJ, 1.0 / EIf, 1.0 / EIl, K[j], KY[j])
+            cj = comp[i, j]
+            _rhs(yt, Yt, F, P, cj[0], cj[1], cj[2], cj[3], K[j], KY[j])
         for j in range(ns):
             bj = b[j]
             if bj != 0.0:
@@ -608,12 +648,9 @@ def _start_state(r_k: FloatArray, C_k: FloatArray, m_k: FloatArray, y: FloatArra
 @jit
 def integrate_segments(
     nodes: FloatArray,
-    seg: IntArray,
-    st: FloatArray,
-    tab: FloatArray,
+    comp: FloatArray,
     A: FloatArray,
     b: FloatArray,
-    c: FloatArray,
     sn: IntArray,
     Rs: FloatArray,
     Cs: FloatArray,
@@ -627,6 +664,9 @@ def integrate_segments(
 ) -> None:
     """Integrate every segment from its start state ``(Rs[k], Cs[k], Ms[k])``.
 
+    ``comp`` holds the compliances at the stage points of the tableau ``(A, b)``
+    (:func:`stage_compliances`); the rest as :func:`integrate`.
+
     Writes the node states ``ys``, the segment end states ``yend`` (S, 15) and the end
     sensitivities ``Yend`` (S, 9, 15), rows ``0-2`` to the start rotation ``theta_k``
     (``dC = [e_j]x C_k``; none for the clamped root segment), ``3-5`` to the start
@@ -638,7 +678,7 @@ def integrate_segments(
     for k in range(S):
         Y, P, rows = _start_directions(Cs[k], k == 0, moment_dirs, force_dirs)
         _start_state(Rs[k], Cs[k], Ms[k], y)
-        integrate(nodes, seg, st, tab, A, b, c, sn[k], sn[k + 1], y, F, Y, P, ys)
+        _integrate(nodes, comp, A, b, sn[k], sn[k + 1], y, F, Y, P, ys)
         yend[k, :] = y
         for d in range(rows.shape[0]):
             Yend[k, rows[d], :] = Y[d, :]

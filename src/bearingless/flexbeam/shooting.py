@@ -33,6 +33,7 @@ __all__ = [
     "Shooting",
     "continuation",
     "segment_nodes",
+    "stage_compliances",
 ]
 
 Array = NDArray[np.float64]
@@ -64,6 +65,20 @@ def _split(n: int, count: int) -> NDArray[np.int64]:
     sn = np.unique(np.round(np.linspace(0, n, count + 1)).astype(np.int64))
     sn.setflags(write=False)
     return sn
+
+
+def stage_compliances(g: Grid, c: Array) -> Array:
+    """Return the compliances at the stage points ``c`` of every step of ``g``, once per grid.
+
+    :func:`bearingless.flexbeam.kernel.stage_compliances`, kept in ``g.stages`` (read-only).
+    """
+    key = c.tobytes()
+    comp: Array | None = g.stages.get(key)
+    if comp is None:
+        comp = kernel.stage_compliances(g.nodes, g.seg, g.st, g.tab, c)
+        comp.setflags(write=False)
+        g.stages[key] = comp
+    return comp
 
 
 #: A chord step must reduce the residual at least by this factor, else Newton takes over
@@ -147,10 +162,10 @@ class Shooting:
 
         ``moments``: to the start moments and rotations; ``forces``: to ``F``.
         """
-        g, (A, b, c) = self.g, TABLEAU
+        A, b, c = TABLEAU
         kernel.integrate_segments(
-            g.nodes, g.seg, g.st, g.tab, A, b, c, self.sn, self.Rs, self.Cs, self.Ms,
-            self.F, moments, forces, self.ys, self.yend, self.Yend,
+            self.g.nodes, stage_compliances(self.g, c), A, b, self.sn, self.Rs, self.Cs,
+            self.Ms, self.F, moments, forces, self.ys, self.yend, self.Yend,
         )  # fmt: skip
 
     def system(self, mode: int, M_tip: Array, r_t: Array, C_t: Array) -> tuple[Array, Array]:

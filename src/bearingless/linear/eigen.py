@@ -144,13 +144,17 @@ def state_matrix(M: ArrayLike, C: ArrayLike, K: ArrayLike) -> FloatArray:
     """
     M_ = _square("M", M)
     n = M_.shape[0]
-    C_ = _square("C", C, n)
-    K_ = _square("K", K, n)
+    return _state_matrix(M_, _square("C", C, n), _square("K", K, n))
+
+
+def _state_matrix(M_: FloatArray, C_: FloatArray, K_: FloatArray) -> FloatArray:
+    """Return :func:`state_matrix` of matrices already checked by :func:`_square`."""
+    n = M_.shape[0]
     _require_nonsingular("M", M_)
     # one solve for both right-hand sides (scipy's lu_solve costs ~0.3 ms of wrapping)
     MinvKC = np.linalg.solve(M_, np.hstack([K_, C_]))
     A = np.zeros((2 * n, 2 * n))
-    A[range(n), range(n, 2 * n)] = 1.0
+    np.fill_diagonal(A[:n, n:], 1.0)
     A[n:] = -MinvKC
     return A
 
@@ -212,11 +216,15 @@ def second_order_modes(
     """
     M_ = _square("M", M)
     n = M_.shape[0]
-    A = state_matrix(M_, C, K)  # checks that M is nonsingular
+    A = _state_matrix(M_, _square("C", C, n), _square("K", K, n))  # checks that M is nonsingular
     w = np.diag(M_).copy() if weights is None else weights
-    return first_order_modes(
-        A,
-        displacement=np.arange(n),
+    if not np.isfinite(A).all():  # as first_order_modes checks its A
+        raise BearinglessError("A: has non-finite entries")
+    s, V = np.linalg.eig(A)
+    keep = np.flatnonzero(s.imag >= 0.0)
+    return modes_from_eigenvectors(
+        s[keep],
+        V[np.ix_(np.arange(n), keep)],  # the displacements are the first n states
         dof_names=dof_names,
         weights=w,
         labels=labels,
@@ -279,7 +287,7 @@ def first_order_modes(
         _require_nonsingular("E", E_)
         s, V = scipy.linalg.eig(A_, E_)
     disp = np.asarray(displacement, dtype=np.intp)
-    if disp.ndim != 1 or np.any(disp < 0) or np.any(disp >= N):
+    if disp.ndim != 1 or (disp.size and not 0 <= int(disp.min()) <= int(disp.max()) < N):
         raise BearinglessError(f"displacement = {disp.tolist()}: must be state indices in [0, {N})")
     keep = np.flatnonzero(s.imag >= 0.0)
     return modes_from_eigenvectors(

@@ -335,14 +335,14 @@ def modes_from_eigenvectors(
         raise BearinglessError(
             f"vectors: shape {V.shape} does not match {n_dof} dof names x {s.size} eigenvalues"
         )
-    dup = [k for k, c in Counter(names).items() if c > 1]
-    if dup:
+    if len(set(names)) < n_dof:
+        dup = [k for k, c in Counter(names).items() if c > 1]
         raise BearinglessError(f"dof_names: duplicate names {dup}")
     w = np.asarray(weights, dtype=np.float64).ravel()
     if w.shape != (n_dof,):
         raise BearinglessError(f"weights: shape {w.shape}, expected ({n_dof},)")
-    bad = [names[i] for i in np.flatnonzero(~(w > 0.0)).tolist()]
-    if bad:
+    if not (w > 0.0).all():
+        bad = [names[i] for i in np.flatnonzero(~(w > 0.0)).tolist()]
         raise BearinglessError(
             f"weights: must be > 0 (kg or kg m^2), got {w[~(w > 0.0)].tolist()} for {bad}"
         )
@@ -350,8 +350,9 @@ def modes_from_eigenvectors(
         raise BearinglessError(f"rotor_speed = {rotor_speed} rad/s: must be > 0")
 
     flip = s.imag < 0.0
-    s = np.where(flip, s.conj(), s)
-    V = np.where(flip[None, :], V.conj(), V)
+    if flip.any():  # (an eigen-solution's representatives have none)
+        s = np.where(flip, s.conj(), s)
+        V = np.where(flip[None, :], V.conj(), V)
     order = np.lexsort((-s.real, s.imag))
     s = s[order]
     V = V[:, order]
@@ -369,23 +370,29 @@ def modes_from_eigenvectors(
         V = V / (phase * norm)[None, :]
         part[has_disp] = (energy[:, has_disp] / total[has_disp]).T
 
-    label_map = {} if labels is None else dict(labels)
-    raw: list[str] = []
-    for j in range(s.size):
-        if n_dof and has_disp[j]:
-            name = names[int(np.argmax(part[j]))]
-            raw.append(label_map.get(name, name))
-        else:
-            raw.append("state")
+    label_map = {} if labels is None else labels
+    raw = ["state"] * s.size
+    if n_dof:
+        dominant = part.argmax(axis=1).tolist()
+        for j in np.flatnonzero(has_disp).tolist():
+            name = names[dominant[j]]
+            raw[j] = label_map.get(name, name)
+    # s, V and part are this function's own arrays: frozen without a copy
     return Modes(
-        eigenvalues=frozen(s),
-        vectors=frozen(V),
-        participation=frozen(part),
+        eigenvalues=_own(s),
+        vectors=_own(V),
+        participation=_own(part),
         dof_names=names,
         weights=frozen(w),
         labels=number_duplicates(raw),
         rotor_speed=None if rotor_speed is None else float(rotor_speed),
     )
+
+
+def _own(a: NDArray[Any]) -> NDArray[Any]:
+    """Return ``a``, an array made here and referenced nowhere else, made read-only."""
+    a.setflags(write=False)
+    return a
 
 
 def number_duplicates(raw: Sequence[str]) -> tuple[str, ...]:
@@ -407,6 +414,8 @@ def number_duplicates(raw: Sequence[str]) -> tuple[str, ...]:
     >>> number_duplicates(["lag", "flap", "lag"])
     ('lag', 'flap', 'lag 2')
     """
+    if len(set(raw)) == len(raw):
+        return tuple(raw)
     counts = Counter(raw)
     seen: Counter[str] = Counter()
     out = []

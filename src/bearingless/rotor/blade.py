@@ -34,7 +34,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..arrays import frozen
 from ..config import Config
 from ..frames import angular_velocity_matrix, cross, rot1, rotation_from_angles
 from ..linear import Modes, assign_motions, motion_shares, number_duplicates
@@ -474,40 +473,44 @@ def motion_energy(model: BladeModel, q: Array, blade_pitch: float | None = None)
     H = angular_velocity_matrix(zeta, beta, theta)  # omega per unit angle rate (blade_pose)
     m = model.mass
     rho = C @ model.first_moment / m
-    J_c = C @ model.inertia @ C.T - m * (float(rho @ rho) * np.eye(3) - np.outer(rho, rho))
+    # (outer products written as broadcasts: np.outer's numbers, without its wrapping)
+    J_c = C @ model.inertia @ C.T - m * (float(rho @ rho) * _EYE3 - rho[:, None] * rho)
     a1 = C[:, 0]
     a2 = np.array([-a1[1], a1[0], 0.0]) / math.hypot(a1[0], a1[1])  # n3 x a1, normalized
-    a3 = np.array(
-        [
-            a1[1] * a2[2] - a1[2] * a2[1],
-            a1[2] * a2[0] - a1[0] * a2[2],
-            a1[0] * a2[1] - a1[1] * a2[0],
-        ]
+    A = np.empty((3, 3))  # rows a_1, a_2, a_3 = a_1 x a_2 (hub components)
+    A[0], A[1] = a1, a2
+    A[2] = (
+        a1[1] * a2[2] - a1[2] * a2[1],
+        a1[2] * a2[0] - a1[0] * a2[2],
+        a1[0] * a2[1] - a1[1] * a2[0],
     )
-    A = np.stack([a1, a2, a3])  # rows a_1, a_2, a_3 (hub components)
     # per unit rate of each coordinate: omega = (0 | H), v_c = v_P + omega x rho = (I | -[rho]x H)
     W = np.zeros((3, 6))
     W[:, ROTATION] = H
     rho_x = np.array([[0.0, -rho[2], rho[1]], [rho[2], 0.0, -rho[0]], [-rho[1], rho[0], 0.0]])
     V = np.zeros((3, 6))
-    V[:, TRANSLATION] = np.eye(3)
+    V[:, TRANSLATION] = _EYE3
     V[:, ROTATION] = -rho_x @ H
     Va, Wa = A @ V, A @ W
     JWa = (A @ J_c @ A.T) @ Wa
 
     def rot(i: int) -> Array:
-        term = np.outer(Wa[i], JWa[i])
+        term = Wa[i][:, None] * JWa[i]
         return np.asarray(0.5 * (term + term.T))
 
-    E = np.stack(
-        [
-            m * np.outer(Va[1], Va[1]) + rot(2),
-            m * np.outer(Va[2], Va[2]) + rot(1),
-            rot(0),
-            m * np.outer(Va[0], Va[0]),
-        ]
-    )
+    def trans(i: int) -> Array:
+        return np.asarray(m * (Va[i][:, None] * Va[i]))
+
+    E = np.empty((4, 6, 6))  # the motions of MOTIONS
+    E[0] = trans(1) + rot(2)
+    E[1] = trans(2) + rot(1)
+    E[2] = rot(0)
+    E[3] = trans(0)
     return E
+
+
+_EYE3 = np.eye(3)
+_EYE3.setflags(write=False)
 
 
 def name_blade_modes(modes: Modes, energy: Array, inflow: tuple[str, float] | None = None) -> Modes:
@@ -541,22 +544,26 @@ def name_blade_modes(modes: Modes, energy: Array, inflow: tuple[str, float] | No
     n = len(modes.dof_names)
     names = list(MOTIONS)
     capacity: list[int | None] = [len(MOTION_MODES[m]) for m in MOTIONS]
-    E = np.zeros((len(names) + (inflow is not None), n, n))
-    E[: len(names), :6, :6] = energy
+    if inflow is None and n == energy.shape[-1]:
+        E = energy
+    else:
+        E = np.zeros((len(names) + (inflow is not None), n, n))
+        E[: len(names), :6, :6] = energy
     if inflow is not None:
         E[-1, 6, 6] = inflow[1]
         names.append(inflow[0])
         capacity.append(None)
     states = [inflow is not None and name == inflow[0] for name in names]
     shares = motion_shares(modes.vectors, E, modes.eigenvalues, states)
-    which = assign_motions(shares, capacity)
+    which = assign_motions(shares, capacity).tolist()
     raw = [""] * len(modes)
-    size = np.abs(modes.eigenvalues)
+    size = np.abs(modes.eigenvalues).tolist()
     for f, motion in enumerate(names):
-        members = sorted(np.flatnonzero(which == f).tolist(), key=lambda j: (size[j], j))
+        members = sorted((j for j, g in enumerate(which) if g == f), key=lambda j: (size[j], j))
         given = MOTION_MODES.get(motion, (motion,))
         for j, name in zip(members, motion_names(given, len(members), 1), strict=True):
             raw[j] = name
+    shares.setflags(write=False)  # motion_shares' own array
     return dataclasses.replace(
-        modes, labels=number_duplicates(raw), motion_names=tuple(names), motion=frozen(shares)
+        modes, labels=number_duplicates(raw), motion_names=tuple(names), motion=shares
     )

@@ -45,6 +45,8 @@ through intermediate points, and the tracks along the sweep (:func:`track`,
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -150,8 +152,9 @@ class Step:
 
 
 def _degenerate(s: NDArray[np.complex128]) -> NDArray[np.bool_]:
-    scale = np.maximum(np.maximum(np.abs(s)[:, None], np.abs(s)[None, :]), 1e-300)
-    close = np.abs(s[:, None] - s[None, :]) <= DEGENERATE_RTOL * scale
+    size = np.abs(s)
+    scale = np.maximum(np.maximum.outer(size, size), 1e-300)
+    close = np.abs(np.subtract.outer(s, s)) <= DEGENERATE_RTOL * scale
     return np.asarray(close, dtype=np.bool_)
 
 
@@ -183,11 +186,13 @@ def _swapped(
     damping (a lag mode crossing the frequency of a heavily damped flap mode) cannot
     veer within a step over which each moves less than that distance (module notes).
     """
+    if _order_kept(sa.imag.tolist(), sb.imag.tolist(), target.tolist()):
+        return False  # the common case
     rows = np.flatnonzero(target >= 0)
     cols = target[rows]
     om_a, om_b = sa.imag[rows], sb.imag[cols]
     order = np.argsort(om_a, kind="stable")
-    if np.all(np.diff(om_b[order]) > 0.0):  # the common case: the order is kept
+    if np.all(np.diff(om_b[order]) > 0.0):  # kept, with a NaN frequency (sorted last)
         return False
     before = np.sign(om_a[:, None] - om_a[None, :])
     after = np.sign(om_b[:, None] - om_b[None, :])
@@ -206,6 +211,21 @@ def _swapped(
     moved = np.abs(xb - xa)
     reach = moved[:, None] + moved[None, :]
     return bool(np.any(reversed_ & (closest <= reach)))
+
+
+def _order_kept(om_a: list[float], om_b: list[float], target: list[int]) -> bool:
+    """Whether the assigned modes of ``b`` keep the frequency order of theirs in ``a``.
+
+    ``om_b[target[i]]`` increases strictly along ``om_a`` sorted stably (on Python
+    floats: ``np.argsort(kind="stable")`` and ``np.diff(...) > 0`` of the same numbers;
+    False with a NaN, which ``sorted`` does not order as numpy does: the caller asks
+    numpy then).
+    """
+    pairs = [(a, om_b[t]) for a, t in zip(om_a, target, strict=True) if t >= 0]
+    if any(math.isnan(a) for a, _ in pairs):
+        return False
+    after = [b for _, b in sorted(pairs, key=lambda ab: ab[0])]
+    return all(y - x > 0.0 for x, y in itertools.pairwise(after))
 
 
 def _compose(first: Step, second: Step) -> Step:
