@@ -80,7 +80,7 @@ from ..rotor import (
     name_blade_modes,
 )
 from .equilibrium import Equilibrium, pitch_075, solve_equilibrium
-from .linearize import LinearSystem, flexbeam_damping
+from .linearize import LinearSystem
 from .loading import forward_flow
 from .target import Target
 
@@ -977,14 +977,12 @@ def _linearize(
     # when that is nearer (Hill's 64 azimuths: 0.1 rad apart, the orbit's 0.5 / H)
     apart = np.abs(np.angle(np.exp(1j * (psi - eq.azimuths[nearest]))))
     step = np.abs(np.angle(np.exp(1j * np.diff(psi, prepend=np.nan))))
-    out = []
-    fb_prev: FlexbeamSolution | None = None
-    for k in range(n):
-        if tip_stiffnesses is not None:
-            K_tip = tip_stiffnesses[k]
-        else:
+    if tip_stiffnesses is None:
+        stiffnesses = []
+        fb_prev: FlexbeamSolution | None = None
+        for k in range(n):
             use_prev = fb_prev is not None and bool(step[k] < apart[k])
-            fb = solve_tip_pose(
+            fb_prev = solve_tip_pose(
                 rotor.flexbeam,
                 q[k, TRANSLATION].copy(),
                 np.ascontiguousarray(C_el[k, 0].real),
@@ -993,20 +991,25 @@ def _linearize(
                 tol=tol_flexbeam,
                 max_iter=cfg.solver.max_iterations,
             )
-            fb_prev = fb
-            K_tip = tip_stiffness(fb)
-        dL = L[k].imag.T / _H
-        T = np.eye(_N)
-        T[ROTATION, ROTATION] = Hm[k, 0].real
-        M = -T.T @ dL[:, 2 * _N :]
-        C = -T.T @ dL[:, _N : 2 * _N]
-        K = T.T @ (K_tip @ T - dL[:, :_N])
-        if beta > 0.0:
-            C = C + flexbeam_damping(beta, K_tip, T)
-        out.append(
-            LinearSystem(M=M, C=C, K=K, dofs=BLADE_DOFS, frame="rotating", rotor_speed=Omega)
-        )
-    return out
+            stiffnesses.append(tip_stiffness(fb_prev))
+        tip_stiffnesses = np.array(stiffnesses)
+    # every azimuth at once: M = -T^T dL/dq'', C = -T^T dL/dq' (+ C_fb),
+    # K = T^T (K_tip T - dL/dq)
+    dL = L.imag.transpose(0, 2, 1) / _H  # (n, 6, 18)
+    T = np.tile(np.eye(_N), (n, 1, 1))
+    T[:, ROTATION, ROTATION] = Hm[:, 0].real
+    TT = T.transpose(0, 2, 1)
+    TdL = TT @ dL
+    K_T = tip_stiffnesses @ T
+    M = -TdL[:, :, 2 * _N :]
+    C = -TdL[:, :, _N : 2 * _N]
+    K = TT @ K_T - TdL[:, :, :_N]
+    if beta > 0.0:
+        C = C + beta * (TT @ K_T)  # beta_s T^T K_tip T, as linearize.flexbeam_damping
+    return [
+        LinearSystem(M=M[k], C=C[k], K=K[k], dofs=BLADE_DOFS, frame="rotating", rotor_speed=Omega)
+        for k in range(n)
+    ]
 
 
 def forward_flight_modes(

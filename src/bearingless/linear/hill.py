@@ -64,32 +64,67 @@ class HillResult:
 _HILL_SAMPLES = 64  # azimuth quadrature: exact for trigonometric polynomials of degree < 32
 
 
+class _Galerkin:
+    """The Galerkin products of the sampled coefficients with the real basis, grown with H.
+
+    ``samples`` has shape ``(n_q, 3, n, n)``: ``(M, C, K)`` at ``n_q`` equally spaced
+    azimuths. :meth:`products` returns ``G[x, a, i, b, j] = mean(phi_a X_ij phi_b) /
+    mean(phi_a^2)`` for the basis ``1, cos m psi, sin m psi``, ``m = step..H``; a larger
+    ``H`` adds only the rows and columns of its new basis functions (each entry is the
+    same sum over the azimuths whatever the size: the matrices of each truncation are
+    those of computing them whole). The products are exact while the degree of the
+    coefficients plus ``2 H`` stays below ``n_q``. ``step``: only the harmonics ``m``
+    that are multiples of ``step`` (:func:`_period_step`).
+    """
+
+    def __init__(self, samples: FloatArray, step: int) -> None:
+        n_q = samples.shape[0]
+        self.samples = samples
+        self.step = step
+        self.psi = 2.0 * np.pi * np.arange(n_q) / n_q
+        self.Phi = np.ones((1, n_q))
+        self.G = self._block(self.Phi, self.Phi) / 1.0  # mean(1^2) = 1
+
+    def _block(self, rows: FloatArray, cols: FloatArray) -> FloatArray:
+        out: FloatArray = np.einsum("aq,qxij,bq->xaibj", rows, self.samples, cols)
+        out /= self.samples.shape[0]
+        return out
+
+    def products(self, H: int) -> FloatArray:
+        """Return ``G`` for the truncation ``H``, shape ``(3, nb, n, nb, n)``."""
+        orders = range(self.step, H + 1, self.step)
+        nb = 2 * len(orders) + 1
+        old = self.Phi.shape[0]
+        if nb > old:
+            new = []
+            for m in orders[(old - 1) // 2 :]:
+                new += [np.cos(m * self.psi), np.sin(m * self.psi)]
+            Phi_new = np.array(new)
+            Phi = np.vstack([self.Phi, Phi_new])
+            n = self.samples.shape[2]
+            G = np.empty((3, nb, n, nb, n))
+            G[:, :old, :, :old] = self.G
+            G[:, old:] = self._block(Phi_new, Phi) / 0.5  # mean(cos^2) = mean(sin^2)
+            G[:, :old, :, old:] = self._block(self.Phi, Phi_new)
+            G[:, 1:old, :, old:] /= 0.5
+            self.Phi, self.G = Phi, G
+        return self.G[:, :nb, :, :nb]
+
+
 def _hill_pencil(
-    samples: FloatArray, Omega: float, H: int, step: int = 1
+    galerkin: _Galerkin, Omega: float, H: int
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Return the real Hill matrices for the basis ``1, cos m psi, sin m psi``, ``m = step..H``.
 
-    ``samples`` has shape ``(n_q, 3, n, n)``: ``(M, C, K)`` at ``n_q`` equally spaced
-    azimuths. The Galerkin products are exact while the degree of the coefficients plus
-    ``2 H`` stays below ``n_q``. ``step``: only the harmonics ``m`` that are multiples of
-    ``step`` (:func:`_period_step`).
+    From the Galerkin products of ``galerkin`` (:class:`_Galerkin`) and the derivative
+    of the basis.
     """
-    n_q, _, n, _ = samples.shape
-    psi = 2.0 * np.pi * np.arange(n_q) / n_q
-    orders = range(step, H + 1, step)
-    basis = [np.ones(n_q)]
-    for m in orders:
-        basis += [np.cos(m * psi), np.sin(m * psi)]
-    Phi = np.array(basis)  # (2 len(orders) + 1, n_q)
-    nb = Phi.shape[0]
-    norm = np.where(np.arange(nb) == 0, 1.0, 0.5)
-    # G[a, b] = mean(phi_a X phi_b) / mean(phi_a^2), per matrix
-    G = np.einsum("aq,qxij,bq->xaibj", Phi, samples, Phi) / n_q
-    G /= norm[None, :, None, None, None]
+    G = galerkin.products(H)
+    _, nb, n, _, _ = G.shape
     size = nb * n
     Mh, Ch, Kh = (G[x].reshape(size, size) for x in range(3))
     D = np.zeros((nb, nb))
-    for i, m in enumerate(orders, start=1):
+    for i, m in enumerate(range(galerkin.step, H + 1, galerkin.step), start=1):
         c, s_ = 2 * i - 1, 2 * i
         D[c, s_] = m * Omega  # (a cos + b sin)' = m Omega (b cos - a sin)
         D[s_, c] = -m * Omega
@@ -123,24 +158,58 @@ def _period_step(samples: FloatArray) -> int:
     return step
 
 
+@dataclass(frozen=True, slots=True)
+class _Representatives:
+    """The representatives of one truncation: exponents, harmonic-0 parts, shares."""
+
+    s: ComplexArray  #: exponents [1/s]
+    v: ComplexArray  #: harmonic-0 parts of the eigenvectors (n, k)
+    share: FloatArray  #: weighted content in harmonic 0 [-]
+    #: displacement parts of the eigenvectors in the real basis of :func:`_hill_pencil`
+    #: (nb n, k): the starts of :func:`_refined_representatives` at the next truncation
+    vectors: ComplexArray
+
+    def subset(self, keep: Any) -> _Representatives:
+        """Return the representatives ``keep`` (index or mask)."""
+        return _Representatives(
+            self.s[keep], self.v[:, keep], self.share[keep], self.vectors[:, keep]
+        )
+
+
+def _harmonics(R: ComplexArray, H: int, n: int, step: int) -> ComplexArray:
+    """Return the complex harmonics ``-H..H`` (2H + 1, n, k) of real-basis vectors ``R``.
+
+    ``a cos + b sin = (a - i b)/2 e^{i m psi} + (a + i b)/2 e^{-i m psi}``.
+    """
+    R3 = R.reshape(R.shape[0] // n, n, -1)
+    X = np.zeros((2 * H + 1, *R3.shape[1:]), dtype=complex)
+    X[H] = R3[0]
+    for i, m in enumerate(range(step, H + 1, step), start=1):
+        a_m, b_m = R3[2 * i - 1], R3[2 * i]
+        X[H + m] = 0.5 * (a_m - 1j * b_m)
+        X[H - m] = 0.5 * (a_m + 1j * b_m)
+    return X
+
+
 def _hill_representatives(
-    samples: FloatArray,
+    pencil: tuple[FloatArray, FloatArray, FloatArray],
     Omega: float,
     H: int,
     weights: FloatArray,
     mixed: bool = False,
     step: int = 1,
-) -> tuple[ComplexArray, ComplexArray, FloatArray]:
+) -> _Representatives:
     """Return the exponents whose eigenvector peaks in harmonic 0, and those vectors.
 
-    ``mixed``: the system has first-order coordinates (a singular ``M``); the pencil is
-    then solved by QZ and its infinite eigenvalues dropped. ``step``: the coefficients'
-    period is ``2 pi / step`` (:func:`_period_step`); the block of the harmonics that are
-    multiples of ``step`` is solved, the other harmonics of ``-H..H`` are zero.
+    All eigenpairs of the Hill matrices ``pencil`` (:func:`_hill_pencil`). ``mixed``:
+    the system has first-order coordinates (a singular ``M``); the pencil is then
+    solved by QZ and its infinite eigenvalues dropped. ``step``: the coefficients'
+    period is ``2 pi / step`` (:func:`_period_step`); the block of the harmonics that
+    are multiples of ``step`` is solved, the other harmonics of ``-H..H`` are zero.
     """
-    M2, M1, M0 = _hill_pencil(samples, Omega, H, step)
+    M2, M1, M0 = pencil
     size = M2.shape[0]
-    n = samples.shape[2]
+    n = weights.size
     if mixed:
         A = np.block([[np.zeros((size, size)), np.eye(size)], [-M0, -M1]])
         lam, vec = finite_eigenpairs(A, scipy.linalg.block_diag(np.eye(size), M2))
@@ -152,15 +221,8 @@ def _hill_representatives(
             ]
         )
         lam, vec = np.linalg.eig(A)
-    R = vec[:size].reshape(size // n, n, -1)
-    # Complex harmonics -H..H of the solution from the real coefficients:
-    # a cos + b sin = (a - i b)/2 e^{i m psi} + (a + i b)/2 e^{-i m psi}.
-    X = np.zeros((2 * H + 1, *R.shape[1:]), dtype=complex)
-    X[H] = R[0]
-    for i, m in enumerate(range(step, H + 1, step), start=1):
-        a_m, b_m = R[2 * i - 1], R[2 * i]
-        X[H + m] = 0.5 * (a_m - 1j * b_m)
-        X[H - m] = 0.5 * (a_m + 1j * b_m)
+    R = vec[:size]
+    X = _harmonics(R, H, n, step)
     energy = np.einsum("i,mij->mj", weights, np.abs(X) ** 2)
     center = energy[H] / np.maximum(energy.sum(axis=0), np.finfo(float).tiny)
     scale = max(float(np.max(np.abs(lam))), Omega)
@@ -193,15 +255,114 @@ def _hill_representatives(
         if not duplicate:
             keep.append(int(j))
     idx = np.array(keep, dtype=np.intp)
-    s, v, share = lam[idx], X[H][:, idx], center[idx]
-    order = np.lexsort((-s.real, s.imag))
-    return s[order], v[:, order], share[order]
+    s = lam[idx]
+    order = idx[np.lexsort((-s.real, s.imag))]
+    return _Representatives(lam[order], X[H][:, order], center[order], R[:, order])
+
+
+#: Largest share of harmonic 0 a representative found by inverse iteration may leave to
+#: the other harmonics: above 1/2 no other member of its family (harmonic-shifted
+#: eigenvector) peaks in harmonic 0, so the full eigen-solution would pick it too [-].
+_REFINED_SHARE = 0.5
+#: Backward error accepted for an eigenpair from inverse iteration,
+#: ``|Q(s) x| / ((|s|^2 |M2| + |s| |M1| + |M0|) |x|)`` (round-off: measured 1e-16) [-].
+_REFINED_BACKWARD = 1e-12
+
+
+_REAL_LU = scipy.linalg.get_lapack_funcs(("getrf", "getrs"), dtype=np.float64)
+_COMPLEX_LU = scipy.linalg.get_lapack_funcs(("getrf", "getrs"), dtype=np.complex128)
+
+
+def _refined_representatives(
+    pencil: tuple[FloatArray, FloatArray, FloatArray],
+    Omega: float,
+    H: int,
+    weights: FloatArray,
+    step: int,
+    previous: _Representatives,
+) -> _Representatives | None:
+    r"""Return the representatives at ``H`` by inverse iteration from those at ``H - 2``.
+
+    Each previous representative ``s_j`` is the shift of an inverse iteration on the
+    companion form of Hill's quadratic eigenproblem
+    :math:`Q(s)x = (s^2 M_2 + s M_1 + M_0)x = 0`, started from its eigenvector (zero in
+    the new harmonics): with :math:`z = (x, y)`, :math:`(A - \sigma)^{-1} z` is
+    :math:`w_1 = -Q(\sigma)^{-1}(M_2 y + (M_1 + \sigma M_2)x)`,
+    :math:`w_2 = x + \sigma w_1`, one LU of ``Q`` per shift (real for a real shift). It
+    converges to the eigenvalue of the truncation ``H`` nearest the shift, the exponent
+    as the full eigen-solution gives it to round-off. Returns ``None`` (the caller
+    solves the whole eigenproblem) unless every pair converges to a backward error
+    below :data:`_REFINED_BACKWARD`, the pairs are distinct, none has a negative
+    frequency and each has more than :data:`_REFINED_SHARE` of its weighted content in
+    harmonic 0: then each is the one member of its family that peaks there, and the
+    set is the full solution's when it is complete (the caller's count).
+    """
+    M2, M1, M0 = pencil
+    size = M2.shape[0]
+    n = weights.size
+    R_prev = previous.vectors
+    starts = np.zeros((size, R_prev.shape[1]), dtype=complex)
+    starts[: R_prev.shape[0]] = R_prev
+    norms = np.array([np.linalg.norm(M2), np.linalg.norm(M1), np.linalg.norm(M0)])
+    # M1 x + M2 (y + sigma x), and (M2 x, M1 x, M0 x); complex copies for complex
+    # shifts (a real matrix times a complex vector would be cast on every product)
+    real_rates, real_stacked = np.hstack([M1, M2]), np.vstack([M2, M1, M0])
+    complex_rates, complex_stacked = real_rates.astype(complex), real_stacked.astype(complex)
+    lam = np.empty(previous.s.size, dtype=complex)
+    R = np.empty((size, previous.s.size), dtype=complex)
+    for j, shift in enumerate(previous.s):
+        real = shift.imag == 0.0
+        sigma: complex | float = shift.real if real else complex(shift)
+        getrf, getrs = _REAL_LU if real else _COMPLEX_LU
+        rates, stacked = (real_rates, real_stacked) if real else (complex_rates, complex_stacked)
+        lu, piv, info = getrf((sigma * sigma) * M2 + sigma * M1 + M0, overwrite_a=True)
+        if info != 0:
+            return None
+        z = np.zeros(2 * size, dtype=float if real else complex)
+        z[:size] = starts[:, j].real if real else starts[:, j]
+        z[size:] = sigma * z[:size]
+        estimate = complex(sigma)
+        for _ in range(30):
+            u = z.copy()
+            u[size:] += sigma * z[:size]
+            w1, info = getrs(lu, piv, rates @ u)
+            w = np.concatenate([-w1, z[:size] - sigma * w1])
+            nu = np.vdot(z, w) / np.vdot(z, z).real
+            if info != 0 or nu == 0.0 or not np.isfinite(nu):
+                return None
+            new = sigma + 1.0 / complex(nu)
+            z = w / np.linalg.norm(w)
+            done = abs(new - estimate) <= 1e-15 * max(abs(new), Omega)
+            estimate = new
+            if done:
+                break
+        else:
+            return None
+        x = z[:size]
+        parts = (stacked @ x).reshape(3, size)
+        residual = (estimate * estimate) * parts[0] + estimate * parts[1] + parts[2]
+        bound = float(norms @ [abs(estimate) ** 2, abs(estimate), 1.0]) * np.linalg.norm(x)
+        if float(np.linalg.norm(residual)) > _REFINED_BACKWARD * bound:
+            return None
+        lam[j] = estimate
+        R[:, j] = x
+    X = _harmonics(R, H, n, step)
+    energy = np.einsum("i,mij->mj", weights, np.abs(X) ** 2)
+    center = energy[H] / np.maximum(energy.sum(axis=0), np.finfo(float).tiny)
+    scale = max(float(np.max(np.abs(lam))), Omega)
+    apart = np.abs(lam[:, None] - lam[None, :]) + np.eye(lam.size) * scale
+    if np.any(center <= _REFINED_SHARE) or np.any(lam.imag < 0.0) or np.any(apart <= 1e-8 * scale):
+        return None
+    order = np.lexsort((-lam.real, lam.imag))
+    return _Representatives(lam[order], X[H][:, order], center[order], R[:, order])
 
 
 def _drop_surplus(
-    s: ComplexArray, v: ComplexArray, share: FloatArray, Omega: float, n_exp: int
-) -> tuple[Any, Any]:
-    """Drop family members beyond the ``n_exp`` exponents, the least centred first.
+    s: ComplexArray, share: FloatArray, Omega: float, n_exp: int
+) -> NDArray[np.bool_]:
+    """Return which representatives to keep, family members beyond ``n_exp`` dropped.
+
+    The least centred first.
 
     When the shift correlation cannot tell two members of one family apart (a mode
     split evenly between two harmonics, or eigenvectors blurred by round-off in stiff
@@ -224,7 +385,13 @@ def _drop_surplus(
         same &= np.abs(s.real - s[j].real) < 1e-7 * scale
         if np.any(same & (share >= share[j])):
             keep[j] = False
-    return s[keep], v[:, keep]
+    return keep
+
+
+def _exponent_count(s: ComplexArray, Omega: float) -> int:
+    """Return how many exponents representatives ``s`` stand for (a complex one: a pair)."""
+    scale = float(np.max(np.abs(s))) if s.size else 1.0
+    return 2 * s.size - _real_multipliers(s, Omega, scale)
 
 
 def _real_multipliers(s: ComplexArray, Omega: float, scale: float) -> int:
@@ -315,14 +482,25 @@ def floquet_hill(
     n_exp = 2 * (n - f.size) + (int(np.linalg.matrix_rank(C_ff)) if mixed else 0)
     H = int(harmonics)
     step = _period_step(samples)
-    s_prev, _, _ = _hill_representatives(samples, Omega, H, w, mixed, step)
+    galerkin = _Galerkin(samples, step)
+    previous = _hill_representatives(_hill_pencil(galerkin, Omega, H), Omega, H, w, mixed, step)
+    s_prev = previous.s
     while True:
         H += 2
-        s, v, share = _hill_representatives(samples, Omega, H, w, mixed, step)
-        s, v = _drop_surplus(s, v, share, Omega, n_exp)
+        pencil = _hill_pencil(galerkin, Omega, H)
+        reps = None
+        if not mixed and previous.s.size and _exponent_count(previous.s, Omega) == n_exp:
+            # the previous truncation's representatives, refined (the full solution if
+            # any check fails): one LU per exponent instead of the whole eigenproblem;
+            # not with first-order coordinates: their QZ leaves 2.5e-10 of max |s| in
+            # the exponents (docs/theory.md 16.7), which refining would change by 1e-9
+            reps = _refined_representatives(pencil, Omega, H, w, step, previous)
+        if reps is None:
+            reps = _hill_representatives(pencil, Omega, H, w, mixed, step)
+        reps = reps.subset(_drop_surplus(reps.s, reps.share, Omega, n_exp))
+        s, v = reps.s, reps.v
         scale = float(np.max(np.abs(s))) if s.size else 1.0
-        n_real = _real_multipliers(s, Omega, scale)
-        complete = 2 * s.size - n_real == n_exp
+        complete = _exponent_count(s, Omega) == n_exp
         # Each exponent against the nearest of the previous truncation, up to the
         # family shift i k Omega: for a mode spread evenly over harmonics (one blade
         # moving alone) the centred member may change with H; its exponent does not.
@@ -339,7 +517,7 @@ def floquet_hill(
                 f"Hill's method: exponents changed by {change:.1e} (> {rtol:.0e}) from "
                 f"H = {H - 2} to {H} harmonics, {s.size} representatives for {n} coordinates"
             )
-        s_prev = s
+        s_prev, previous = s, reps
     modes = modes_from_eigenvectors(
         s, v, dof_names=dof_names, weights=w, labels=labels, rotor_speed=Omega
     )
