@@ -12,6 +12,7 @@ solvers.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -55,8 +56,9 @@ KL_PER_SEGMENT = 2.5
 def segment_nodes(g: Grid, force: float) -> NDArray[np.int64]:
     """Return the node index of each segment boundary for a tip force magnitude [N]."""
     n = g.nodes.size - 1
-    kl = g.length * np.sqrt(abs(force) / g.ei_bending)
-    return _split(n, int(min(n, max(1, np.ceil(kl / KL_PER_SEGMENT)))))
+    # on Python floats (numpy's numbers): an infinite force takes every step, a NaN one
+    x = min(g.length * math.sqrt(abs(force) / g.ei_bending) / KL_PER_SEGMENT, n)
+    return _split(n, 1 if math.isnan(x) else max(1, math.ceil(x)))
 
 
 @functools.lru_cache(maxsize=256)
@@ -121,12 +123,11 @@ class Shooting:
         self.ys = np.empty((g.nodes.size, kernel.N_STATE))
         self.yend = np.empty((S, kernel.N_STATE))
         self.Yend = np.zeros((S, kernel.N_DIR, kernel.N_STATE))
-
-    @property
-    def tip_state(self) -> Array:
-        """The state ``(r, C, m)`` (15,) at the tip after the last integration (a view)."""
-        tip: Array = self.yend[-1]
-        return tip
+        #: the state ``(r, C, m)`` (15,) at the tip after the last integration (a view)
+        self.tip_state: Array = self.yend[-1]
+        A, b, c = TABLEAU
+        # the arguments of every integration (the arrays are updated in place)
+        self._segments = (g.nodes, stage_compliances(g, c), A, b, sn, self.Rs, self.Cs, self.Ms)
 
     def start(
         self, F: Array, M: Array, guess: FlexbeamSolution | None, r_tip: Array | None = None
@@ -162,11 +163,9 @@ class Shooting:
 
         ``moments``: to the start moments and rotations; ``forces``: to ``F``.
         """
-        A, b, c = TABLEAU
         kernel.integrate_segments(
-            self.g.nodes, stage_compliances(self.g, c), A, b, self.sn, self.Rs, self.Cs,
-            self.Ms, self.F, moments, forces, self.ys, self.yend, self.Yend,
-        )  # fmt: skip
+            *self._segments, self.F, moments, forces, self.ys, self.yend, self.Yend
+        )
 
     def system(self, mode: int, M_tip: Array, r_t: Array, C_t: Array) -> tuple[Array, Array]:
         """Return the scaled residual and Jacobian of the last integration.
@@ -370,7 +369,7 @@ class Shooting:
         g = self.g
         F, ys = self.F.copy(), self.ys.copy()  # the shape fields are views of ys
         stretch = 1.0 + (ys[:, 3:12:3] @ F) / g.ea_nodes  # the tangent C e1 . F / EA
-        if not np.min(stretch) > 0.0:
+        if not stretch.min() > 0.0:
             raise ConvergenceError(
                 f"flexbeam equilibrium converged in {iters} iterations at "
                 f"{where if isinstance(where, str) else where()} (residual {res:.1e}) to a "

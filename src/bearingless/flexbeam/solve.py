@@ -274,7 +274,7 @@ def solve_tip_pose(
     g = grid(props, steps)
     u = vec3("displacement", displacement, "m")
     C = rotation_matrix("rotation", rotation)
-    if guess is not None and not np.array_equal(guess.rotations[0], g.C0):
+    if guess is not None and not (guess.rotations[0] == g.C0).all():
         guess = rotated(guess, g.C0 @ guess.rotations[0].T)  # other built-in angles
     pose = _PoseSolve(props, g, u, C, steps, tol, max_iter)
     if guess is not None:
