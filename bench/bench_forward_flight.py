@@ -16,9 +16,9 @@ time); "warm start" the same from the result at mu - 0.02 as ``guess`` (what a s
 passes). ``--cold`` also times, in fresh processes, the first point (import, kernels
 from the numba cache, solve). ``--breakdown`` wraps the stages in timers and prints,
 for the best of the repeats of each point, the time in each stage (a stage inside
-another is counted in both). ``--sweep`` times the 21-point sweep of
-air-resonance-IIA over ``flight.advance_ratio`` 0..0.4 through
-:func:`bearingless.sweep.sweep` with ``jobs`` processes (default 2; pin to two cores
+another is counted in both; "blade loads" holds the linearization's batch too).
+``--sweep`` times the 21-point sweep of air-resonance-IIA over ``flight.advance_ratio``
+0..0.4 through :func:`bearingless.sweep.sweep` with ``jobs`` processes (default 2; pin to two cores
 with ``taskset -c 0,1``, or to one with ``-c 1`` and ``--jobs 1``).
 """
 
@@ -122,18 +122,20 @@ def breakdown(repeat: int) -> None:
         (analysis, "solve_periodic_equilibrium", "periodic equilibrium (hub fixed)"),
         (coupled_ff, "solve_periodic_equilibrium", "  periodic solves of the trim"),
         (periodic, "_newton", "  Newton at one truncation H"),
-        (periodic, "_residual", "    residual and Jacobian"),
+        (periodic, "_residual", "    residual evaluations"),
         (periodic, "solve_tip_pose", "      flexbeam pose solves"),
         (periodic, "blade_loads", "      blade loads (compiled)"),
+        (periodic, "_jacobian", "    Jacobian assembly"),
         (analysis, "forward_flight_modes", "Floquet modes (hub fixed)"),
-        (periodic, "periodic_linearization", "  periodic linearization"),
+        (periodic.PeriodicLinearization, "at_hill_azimuths", "  linearization at 64 azimuths"),
         (coupled_ff, "_mean_torque", "mean torque (coupled)"),
         (coupled_ff, "orbit_rotating_frame_systems", "rotating-frame blocks (coupled)"),
         (coupled_ff, "_blade_blocks", "  blade blocks (both)"),
         (coupled_ff, "to_fixed_frame", "multiblade transform (coupled)"),
-        (hill, "_hill_representatives", "Hill eigenproblems"),
-        (hill, "_hill_pencil", "  Hill matrices"),
+        (hill, "_hill_representatives", "Hill whole eigenproblems"),
         (hill.np.linalg, "eig", "  LAPACK eig"),
+        (hill, "_refined_representatives", "Hill refined representatives"),
+        (hill, "_hill_pencil", "Hill matrices"),
         (analysis, "blade_loading", "blade loading (stall check)"),
     ]
     for module, name, label in stages:

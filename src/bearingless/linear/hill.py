@@ -14,7 +14,10 @@ member whose weighted eigenvector peaks in ``x_0`` (the frequency ambiguity reso
 eigenvector content, as for the transition matrix), a near-tie between two harmonics
 resolved by the harmonic-shift correlation of the eigenvectors
 (:func:`_hill_representatives`) and any surplus member dropped by its share in ``x_0``
-(:func:`_drop_surplus`). ``H`` grows by 2 until the exponents settle.
+(:func:`_drop_surplus`). ``H`` grows by 2 until the exponents settle; from the second
+truncation on, the representatives of the one before are refined by inverse iteration
+(:func:`_refined_representatives`) and the whole eigenproblem is solved only when that
+cannot vouch for the same selection.
 """
 
 from __future__ import annotations
