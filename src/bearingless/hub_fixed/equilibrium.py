@@ -532,7 +532,8 @@ def _tangents(equations: _Equations, J: Array) -> tuple[Array, Array]:
     if not equations.solve_inflow:
         inflow_tangent[:n] = sens[:, 1]
         inflow_tangent[INFLOW] = 1.0
-    if not (np.all(np.isfinite(tangent)) and np.all(np.isfinite(inflow_tangent))):
+    # the entries that are not zero by construction: those solved for
+    if not np.isfinite(sens if not equations.solve_inflow else sens[:, 0]).all():
         tangent[:], inflow_tangent[:] = 0.0, 0.0  # no predictor from a singular point
     return tangent, inflow_tangent
 
@@ -632,7 +633,8 @@ def _limit_rotation(dx: Array) -> float:
 
     A poor start (or a long predictor step) then cannot leave the branch.
     """
-    largest = max(*(abs(float(angle)) for angle in dx[ROTATION]), 1e-300)
+    zeta, beta, theta = dx[ROTATION].tolist()
+    largest = max(abs(zeta), abs(beta), abs(theta), 1e-300)
     return min(1.0, 0.2 / largest)
 
 

@@ -446,10 +446,8 @@ class SweepStore:
                             *shares[j],
                         )
                     )
-                vector_rows += [
-                    (p.index, j, np.ascontiguousarray(m.vectors[:, j], "<c16").tobytes())
-                    for j in range(len(m))
-                ]
+                columns = np.ascontiguousarray(m.vectors.T, "<c16")  # row j: mode j's vector
+                vector_rows += [(p.index, j, columns[j].tobytes()) for j in range(len(m))]
             _insert(self._db, "points", names, point_rows)
             if mode_rows:
                 mode_names = ["point", "mode", *_MODE_COLUMNS]
