@@ -90,9 +90,10 @@ def test_lag_floquet_exponent_matches_the_simulation(mu: float) -> None:
     harmonic). The start is the whole Floquet solution at psi = 0 (the eigenvector of
     the monodromy matrix about the orbit, all harmonics), so that the record holds the
     lag mode alone. Measured (rtol 1e-5, 6 revolutions, 1e-3 rad): mu = 0.1 sigma
-    0.45287 against 0.45382 1/s (0.21 %), mu = 0.2 0.38385 against 0.38335 (0.13 %),
-    mu = 0.3 0.24479 against 0.24509 (0.12 %); from the dominant harmonic alone mu =
-    0.3 gave 0.2536 (3.5 %). Leaving out the first revolutions shortens the record of
+    0.45378 against 0.45364 1/s (0.03 %), mu = 0.2 0.38320 against 0.38263 (0.15 %),
+    mu = 0.3 0.24372 against 0.24422 (0.20 %); from the dominant harmonic alone mu =
+    0.3 gave 0.2536 against 0.2451 (3.5 %, before the case-I pitch rate entered the
+    kinematics). Leaving out the first revolutions shortens the record of
     the per-sample fit: 1, 2, 3 skipped give 0.2442, 0.2596, 0.1761 at mu = 0.3.
     The simulation at mu = 0.3 takes 30 s.
     """

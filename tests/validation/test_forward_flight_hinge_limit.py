@@ -170,10 +170,13 @@ def test_flap_floquet_exponents_reach_the_oracle_in_the_hinge_limit(name: str) -
 #: a soft flap spring (nu_beta^2 - 1 = 0.0026), no offset, a chord of 2.7 mm and the
 #: Lock number kept by the air density; cutout 0.25 R: no reverse flow on the span
 TRIM_LAMBDA, TRIM_PITCH, TRIM_CUTOUT = 0.04, 0.15, 0.25
-FLAP_TOL = 1.5e-4  # rad, on the extrapolated first-harmonic flapping (docstring below)
+FLAP_TOL = 1e-4  # rad, on the extrapolated first-harmonic flapping (docstring below)
 
 
-def _trim_config(length: float, mu: float, cyclic: tuple[float, float]) -> Config:
+def _trim_config(
+    length: float, mu: float, cyclic: tuple[float, float], amplitude: float = 1.0
+) -> Config:
+    """Return the hinge-limit blade of the trim tests; ``amplitude`` scales pitch, inflow."""
     R = length + BLADE_LENGTH
     return load_config(
         "nominal",
@@ -188,18 +191,48 @@ def _trim_config(length: float, mu: float, cyclic: tuple[float, float]) -> Confi
             "blade.pitch_inertia=1e-6",
             "aero.air_density=122.5",
             "aero.airloads=lift",
-            f"aero.inflow={TRIM_LAMBDA}",
+            f"aero.inflow={amplitude * TRIM_LAMBDA}",
             "aero.drag_coefficient=0.0",
             f"aero.root_cutout={TRIM_CUTOUT * R - length}",
             "aero.tip_loss=1.0",
             "analysis.gravity=0.0",
-            f"analysis.pitch={TRIM_PITCH}",
+            f"analysis.pitch={amplitude * TRIM_PITCH}",
             "control.system=none",
             f"flight.advance_ratio={mu}",
             "flight.trim=fixed",
             f"flight.cyclic=[{cyclic[0]!r}, {cyclic[1]!r}]",
         ],
     )
+
+
+def _flapping_of_the_oracle_trim(
+    mu: float, amplitude: float = 1.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Fly the oracle's cyclic of zero flapping; return it and the model's 1/rev flap.
+
+    The flap ``(beta_1c, beta_1s)`` is extrapolated to ``l = 0`` from ``LENGTHS``.
+    """
+    results = []
+    for length in LENGTHS:
+        cfg = _trim_config(length, mu, (0.0, 0.0), amplitude)
+        nu2 = 1.0 + 1e3 / (cfg.blade.flap_inertia * cfg.rotor_speed**2)
+        blade = FlapBlade(
+            lock_number=cfg.lock_number,
+            flap_frequency_squared=nu2,
+            chord=cfg.blade.chord / cfg.radius,
+            root_cutout=TRIM_CUTOUT,
+            reverse_flow="johnson",
+        )
+        flight = FlightCondition(mu, amplitude * TRIM_LAMBDA, amplitude * TRIM_PITCH)
+        exact = numerical_trim(blade, flight)
+        rotor = RotorModel.from_config(_trim_config(length, mu, exact, amplitude))
+        eq = solve_periodic_equilibrium(rotor)
+        results.append(eq.harmonics()[1:3, 4])  # beta_1c, beta_1s
+        if amplitude == 1.0:
+            classical = classical_trim(mu, TRIM_LAMBDA, TRIM_PITCH, 0.0, cfg.lock_number)[:2]
+            # the closed form and the exact trim: O(mu^3) apart (cutout: x0^3 more)
+            assert np.abs(np.subtract(classical, exact)).max() < 0.05 * abs(exact[1])
+    return np.asarray(exact), 2.0 * results[1] - results[0]
 
 
 @pytest.mark.parametrize("mu", [0.1, 0.2])
@@ -210,29 +243,35 @@ def test_cyclic_of_zero_flapping_in_the_hinge_limit(mu: float) -> None:
     with the same cutout, chord and soft spring), which the classical closed form
     (:func:`classical_trim`, Johnson ch. 5) approaches at O(mu^3) (the oracle's own test:
     order 3). Flying that cyclic, the model's first-harmonic flap, extrapolated to
-    ``l = 0``, is below 1.5e-4 rad: measured 6e-5 rad at mu = 0.1 and 1.0e-4 rad at
-    mu = 0.2 (0.2 % of theta_1s). The remainder grows with mu and is not the hinge limit
-    (it does not halve with ``l``); the elastic torsion (1/rev 2e-5 rad at 1e5 N m/rad)
-    explains a part, the rest is not yet identified (issue #17). The tolerance still
-    fails a cyclic off by the classical closed form's own O(mu^3) error at mu = 0.2.
+    ``l = 0``, is below 1e-4 rad: measured 5.0e-5 rad at mu = 0.1 and 7.8e-5 rad at
+    mu = 0.2 (0.13 % of theta_1s), the oracle's small-angle error
+    (:func:`test_trim_remainder_is_second_order_in_the_amplitude`). The tolerance fails a
+    cyclic off by the classical closed form's own O(mu^3) error at mu = 0.2, and it
+    failed the model before the blade's pitch rate in case I entered its kinematics
+    (1.0e-4 rad at mu = 0.2, a remainder first order in the amplitude: the oracle's
+    ``(c/2) theta'`` term).
     """
-    results = []
-    for length in LENGTHS:
-        cfg = _trim_config(length, mu, (0.0, 0.0))
-        nu2 = 1.0 + 1e3 / (cfg.blade.flap_inertia * cfg.rotor_speed**2)
-        blade = FlapBlade(
-            lock_number=cfg.lock_number,
-            flap_frequency_squared=nu2,
-            chord=cfg.blade.chord / cfg.radius,
-            root_cutout=TRIM_CUTOUT,
-            reverse_flow="johnson",
-        )
-        exact = numerical_trim(blade, FlightCondition(mu, TRIM_LAMBDA, TRIM_PITCH))
-        rotor = RotorModel.from_config(_trim_config(length, mu, exact))
-        eq = solve_periodic_equilibrium(rotor)
-        results.append(eq.harmonics()[1:3, 4])  # beta_1c, beta_1s
-        classical = classical_trim(mu, TRIM_LAMBDA, TRIM_PITCH, 0.0, cfg.lock_number)[:2]
-        # the closed form and the exact trim: O(mu^3) apart (cutout: x0^3 more)
-        assert np.abs(np.subtract(classical, exact)).max() < 0.05 * abs(exact[1])
-    extrapolated = 2.0 * results[1] - results[0]
-    assert np.abs(extrapolated).max() < FLAP_TOL, f"mu = {mu}: beta_1c, beta_1s {extrapolated}"
+    _, flap = _flapping_of_the_oracle_trim(mu)
+    assert np.abs(flap).max() < FLAP_TOL, f"mu = {mu}: beta_1c, beta_1s {flap}"
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.3])
+def test_trim_remainder_is_second_order_in_the_amplitude(mu: float) -> None:
+    r"""What remains of the flapping is the oracle's small-angle error, second order.
+
+    The oracle is the flap equation linearized in every angle (flap, pitch, inflow
+    angle); the model is geometrically exact. Scaling the collective and the inflow
+    by ``a`` scales the oracle's cyclic by ``a`` and leaves its flapping zero; the
+    model's flapping relative to the cyclic must then fall like ``a^2`` (terms such as
+    ``beta_0^2``, ``phi^2``). Halving ``a`` twice from 1: ratios 4.1, 4.1 (mu = 0.1) and
+    4.5, 4.4 (mu = 0.3), accepted in [3.3, 5]; a mismatch first order in the angles
+    (a missing or wrong linear term of the flap equation, such as the ``(c/2) theta'``
+    of the blade's pitch rate before it was in the kinematics: ratios 2.4 and 1.5) gives
+    ratios falling to 1.
+    """
+    relative = []
+    for amplitude in (1.0, 0.5, 0.25):
+        cyclic, flap = _flapping_of_the_oracle_trim(mu, amplitude)
+        relative.append(float(np.abs(flap).max() / np.abs(cyclic).max()))
+    ratios = [relative[0] / relative[1], relative[1] / relative[2]]
+    assert all(3.3 < r < 5.0 for r in ratios), f"mu = {mu}: {relative}, ratios {ratios}"

@@ -286,6 +286,7 @@ def _blade_blocks(model: RotorBodyModel, orbit: PeriodicEquilibrium, azimuths: A
         np.repeat(orbit.control_inputs(a), n),
         orbit.induced_inflow_ratio,
         hub,
+        control_rates=orbit.control_rates(psi_k, Omega),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).imag / _H
     dL = np.swapaxes(L.reshape(nk, n, 6), 1, 2)
@@ -567,6 +568,7 @@ def _inflow_blocks(
         orbit.induced_inflow_ratio + d_lam,
         hub,
         inflow_gradient=gradient,
+        control_rates=orbit.control_rates(psi_k, Omega),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).imag / _H
     dL = np.swapaxes(L.reshape(nk, n, 6), 1, 2)

@@ -114,9 +114,12 @@ _H = 1e-30  # complex step
 _HILL_SAMPLES = 64
 #: Rows of one azimuth's complex-step batch: q (0..5), q' (6..11), q'' (12..17), the
 #: control input (18) and the induced inflow (19); every row's real part is the state.
+#: In case I (the input is the blade pitch, which then turns at the input's rate) two
+#: more: the input's rate (20) and acceleration (21) (``_Problem.rows``).
 _ROWS = 3 * _N + 2
 _CONTROL_ROW, _INFLOW_ROW = 3 * _N, 3 * _N + 1
-_STEPS = 1j * _H * np.eye(_ROWS)
+_RATE_ROW, _ACCELERATION_ROW = 3 * _N + 2, 3 * _N + 3
+_STEPS = 1j * _H * np.eye(_ROWS + 2)
 #: Extra unknowns after the 6 N blade values: collective input, theta_1c, theta_1s,
 #: induced inflow ratio; their residual rows in the same order.
 _C0, _T1C, _T1S, _LAM = 0, 1, 2, 3
@@ -276,6 +279,27 @@ class PeriodicEquilibrium:
         )
         return out
 
+    def control_rates(self, psi: Array, rotor_speed: float) -> tuple[Array, Array]:
+        r"""Return the time rate and acceleration of the control input at ``psi``.
+
+        Parameters
+        ----------
+        psi
+            Azimuths [rad].
+        rotor_speed
+            :math:`\Omega` [rad/s].
+
+        Returns
+        -------
+        tuple of ndarray
+            :math:`\dot c = \Omega g_c(-\theta_{1c}\sin\psi + \theta_{1s}\cos\psi)` and
+            :math:`\ddot c = -\Omega^2 g_c(\theta_{1c}\cos\psi + \theta_{1s}\sin\psi)`
+            [/s, /s^2], shape of ``psi`` (Eq. 16.2; in case I the blade's pitch rate).
+        """
+        return _control_rates(
+            self.control_gain, *self.cyclic, np.asarray(psi, dtype=float), rotor_speed
+        )
+
     def mean_state(self, rotor: RotorModel) -> Equilibrium:
         """Return the revolution's mean as an :class:`Equilibrium` (tables, blade loading).
 
@@ -340,6 +364,16 @@ class PeriodicEquilibrium:
         }
 
 
+def _control_rates(
+    gain: float, t1c: float, t1s: float, psi: Array, Omega: float
+) -> tuple[Array, Array]:
+    """Return the rate and acceleration of the cyclic input (Eq. 16.2) [/s, /s^2]."""
+    cos, sin = np.cos(psi), np.sin(psi)
+    rate: Array = (Omega * gain) * (t1s * cos - t1c * sin)
+    acceleration: Array = -(Omega**2 * gain) * (t1c * cos + t1s * sin)
+    return rate, acceleration
+
+
 def _fourier(values: Array) -> Array:
     """Return the real Fourier coefficients (rows 0, 1c, 1s, ...) of samples (N, ...)."""
     n = values.shape[0]
@@ -376,6 +410,9 @@ class _Problem:
     solve_inflow: bool
     fixed_inflow: float  #: lambda_i when not solved [-]
     gain: float  #: g_c
+    #: complex-step rows per azimuth: ``_ROWS``, or ``_ROWS + 2`` with the input's rate
+    #: and acceleration when the input is the blade pitch (case I)
+    rows: int
     scale: Array  #: per-row scales of the 6 rows of one azimuth
     moment_scale: float  #: scale of the hub-moment rows [N m]
     tol_flexbeam: float
@@ -398,10 +435,16 @@ class _Iterate:
     Cr: Array  #: d R_k / d q'_k, (N, 6, 6)
     Mr: Array  #: d R_k / d q''_k, (N, 6, 6)
     dc: Array  #: d R_k / d c, (N, 6)
+    #: d R_k / d theta_1c and d theta_1s through the input's rate and acceleration
+    #: (case I), (2, N, 6), or ``None``
+    d_cyclic_rates: Array | None
     dlam: Array  #: d R_k / d lambda_i, (N, 6)
     #: complex-step derivatives of the mean pitch, hub roll and pitch moments and mean
-    #: thrust rows, weighted per azimuth, (4, N, _ROWS)
+    #: thrust rows, weighted per azimuth, (4, N, rows)
     extra: Array
+    #: their derivatives in theta_1c and theta_1s through the input's rate and
+    #: acceleration (case I), (2, 4), or ``None``
+    extra_cyclic_rates: Array | None
 
 
 def _problem(rotor: RotorModel) -> _Problem:
@@ -428,6 +471,7 @@ def _problem(rotor: RotorModel) -> _Problem:
         solve_inflow=rotor.inflow_is_solved,
         fixed_inflow=rotor.fixed_inflow_ratio(),
         gain=float(gain),
+        rows=_ROWS + 2 if system.input_is_blade_pitch else _ROWS,
         scale=scale,
         moment_scale=F0 * model.radius * model.blades,
         tol_flexbeam=max(0.1 * cfg.solver.tolerance * F0 / EA, 1e-15),
@@ -443,7 +487,7 @@ def _residual(
 ) -> _Iterate:
     """Return the residual of the collocation equations at ``x`` and its derivatives.
 
-    One batch of blade loads (``_ROWS`` complex-step rows per azimuth) and a flexbeam
+    One batch of blade loads (``p.rows`` complex-step rows per azimuth) and a flexbeam
     pose solve per azimuth; where an azimuth's pose and start equal the previous
     azimuth's (every azimuth of a start from hover), its solution is reused.
     """
@@ -456,24 +500,34 @@ def _residual(
     qd, qdd = (Omega * D) @ q, (Omega**2 * (D @ D)) @ q
     cos, sin = np.cos(psi), np.sin(psi)
     control = c0 + p.gain * (t1c * cos + t1s * sin)
-    # one batch: _ROWS complex-step rows per azimuth
-    Q = np.repeat(q, _ROWS, axis=0) + np.tile(_STEPS[:, :_N], (N, 1))
-    QD = np.repeat(qd, _ROWS, axis=0) + np.tile(_STEPS[:, _N : 2 * _N], (N, 1))
-    QDD = np.repeat(qdd, _ROWS, axis=0) + np.tile(_STEPS[:, 2 * _N : 3 * _N], (N, 1))
-    C = np.repeat(control, _ROWS) + np.tile(_STEPS[:, _CONTROL_ROW], N)
-    LAM = lam + np.tile(_STEPS[:, _INFLOW_ROW], N)
-    hub = flight_hub(rotor, p.mu, p.alpha_s, np.repeat(psi, _ROWS))
-    loads = blade_loads(rotor, Q, QD, QDD, C, LAM, hub)
-    L = np.concatenate([loads.force, loads.moment], axis=1).reshape(N, _ROWS, 6)
-    H = loads.pose.H.reshape(N, _ROWS, 3, 3)
-    C_el = loads.pose.C_el.reshape(N, _ROWS, 3, 3)[:, 0].real
+    # one batch: p.rows complex-step rows per azimuth
+    rows = p.rows
+    steps = _STEPS[:rows, :rows]
+    Q = np.repeat(q, rows, axis=0) + np.tile(steps[:, :_N], (N, 1))
+    QD = np.repeat(qd, rows, axis=0) + np.tile(steps[:, _N : 2 * _N], (N, 1))
+    QDD = np.repeat(qdd, rows, axis=0) + np.tile(steps[:, 2 * _N : 3 * _N], (N, 1))
+    C = np.repeat(control, rows) + np.tile(steps[:, _CONTROL_ROW], N)
+    LAM = lam + np.tile(steps[:, _INFLOW_ROW], N)
+    hub = flight_hub(rotor, p.mu, p.alpha_s, np.repeat(psi, rows))
+    rates = None
+    if rows > _ROWS:
+        # case I: the blade pitch turns at the input's rate (docs/theory.md 16.2)
+        rate, acceleration = _control_rates(p.gain, t1c, t1s, psi, Omega)
+        rates = (
+            np.repeat(rate, rows) + np.tile(steps[:, _RATE_ROW], N),
+            np.repeat(acceleration, rows) + np.tile(steps[:, _ACCELERATION_ROW], N),
+        )
+    loads = blade_loads(rotor, Q, QD, QDD, C, LAM, hub, control_rates=rates)
+    L = np.concatenate([loads.force, loads.moment], axis=1).reshape(N, rows, 6)
+    H = loads.pose.H.reshape(N, rows, 3, 3)
+    C_el = loads.pose.C_el.reshape(N, rows, 3, 3)[:, 0].real
     # moment about the hub center of the loads on the blade (= the flexbeam's root
     # moment at the solution), and the thrust and pitch, all complex-step batches
     r_P = loads.pose.tip
-    M_O = (loads.moment + cross(r_P, loads.force)).reshape(N, _ROWS, 3)
-    thrust = (model.blades * loads.aero_force[:, 2]).reshape(N, _ROWS)
-    pitch = pitch_075(loads.pose).reshape(N, _ROWS)
-    alpha = loads.angle_of_attack.reshape(N, _ROWS, -1)[:, 0].real
+    M_O = (loads.moment + cross(r_P, loads.force)).reshape(N, rows, 3)
+    thrust = (model.blades * loads.aero_force[:, 2]).reshape(N, rows)
+    pitch = pitch_075(loads.pose).reshape(N, rows)
+    alpha = loads.angle_of_attack.reshape(N, rows, -1)[:, 0].real
 
     solutions: list[FlexbeamSolution] = []
     cfg = rotor.cfg
@@ -506,7 +560,7 @@ def _residual(
     unbalance = L[:, 0].real - tip_loads
     R = np.zeros(n6 + 4)
     R[:n6] = (TT @ unbalance[:, :, None]).ravel()
-    TdL = TT @ (L.imag.transpose(0, 2, 1) / _H)  # (N, 6, _ROWS)
+    TdL = TT @ (L.imag.transpose(0, 2, 1) / _H)  # (N, 6, rows)
     G = TdL[:, :, :_N] - TT @ K_tip @ T
     # the change of T^T with the rotation coordinates
     G[:, ROTATION, ROTATION] += (
@@ -538,6 +592,20 @@ def _residual(
         R[n6 + _LAM] = lam * math.sqrt(p.mu**2 + lam_total**2) - 0.5 * thrust_mean / _norm(p)
     else:
         R[n6 + _LAM] = lam - p.fixed_inflow
+    extra = batches.imag / _H * weights[:, :, None]
+    d_cyclic_rates = extra_cyclic_rates = None
+    if rows > _ROWS:
+        # d(rate, acceleration)/d(theta_1c, theta_1s) at each azimuth, (2, 2, N)
+        chain = np.array(
+            [
+                [-Omega * p.gain * sin, -(Omega**2) * p.gain * cos],
+                [Omega * p.gain * cos, -(Omega**2) * p.gain * sin],
+            ]
+        )
+        d_rates = TdL[:, :, _RATE_ROW : _ACCELERATION_ROW + 1]  # (N, 6, 2)
+        d_cyclic_rates = np.einsum("crk,kar->cka", chain, d_rates)
+        e_rates = extra[:, :, _RATE_ROW : _ACCELERATION_ROW + 1]  # (4, N, 2)
+        extra_cyclic_rates = np.einsum("crk,bkr->cb", chain, e_rates)
     return _Iterate(
         R=R,
         flexbeam=tuple(solutions),
@@ -549,8 +617,10 @@ def _residual(
         Cr=TdL[:, :, _N : 2 * _N],
         Mr=TdL[:, :, 2 * _N : 3 * _N],
         dc=TdL[:, :, _CONTROL_ROW],
+        d_cyclic_rates=d_cyclic_rates,
         dlam=TdL[:, :, _INFLOW_ROW],
-        extra=batches.imag / _H * weights[:, :, None],
+        extra=extra,
+        extra_cyclic_rates=extra_cyclic_rates,
     )
 
 
@@ -579,8 +649,11 @@ def _jacobian(p: _Problem, x: Array, psi: Array, D: Array, it: _Iterate) -> Arra
     J[:n6, n6 + _C0] = it.dc.ravel()
     J[:n6, n6 + _T1C] = (it.dc * (p.gain * cos)[:, None]).ravel()
     J[:n6, n6 + _T1S] = (it.dc * (p.gain * sin)[:, None]).ravel()
+    if it.d_cyclic_rates is not None:
+        J[:n6, n6 + _T1C] += it.d_cyclic_rates[0].ravel()
+        J[:n6, n6 + _T1S] += it.d_cyclic_rates[1].ravel()
     J[:n6, n6 + _LAM] = it.dlam.ravel()
-    # gradients of sum_k w_k f_k for the weighted complex-step batches f (N, _ROWS)
+    # gradients of sum_k w_k f_k for the weighted complex-step batches f (N, rows)
     d = it.extra
     grad = np.zeros((4, n))
     grad[:, :n6] = (
@@ -592,6 +665,9 @@ def _jacobian(p: _Problem, x: Array, psi: Array, D: Array, it: _Iterate) -> Arra
     grad[:, n6 + _C0] = dc.sum(axis=1)
     grad[:, n6 + _T1C] = p.gain * (dc * cos).sum(axis=1)
     grad[:, n6 + _T1S] = p.gain * (dc * sin).sum(axis=1)
+    if it.extra_cyclic_rates is not None:
+        grad[:, n6 + _T1C] += it.extra_cyclic_rates[0]
+        grad[:, n6 + _T1S] += it.extra_cyclic_rates[1]
     grad[:, n6 + _LAM] = d[:, :, _INFLOW_ROW].sum(axis=1)
     g_pitch075, g_roll, g_pitch, g_thrust = grad
     J[n6 + _C0] = g_pitch075
@@ -935,6 +1011,19 @@ def _tip_stiffness_series(eq: PeriodicEquilibrium, psi: Array) -> Array:
     return out
 
 
+def _repeated_rates(
+    eq: PeriodicEquilibrium, psi: Array, Omega: float, rows: int, rotor: RotorModel
+) -> tuple[Array, Array] | None:
+    """Return the input's rate and acceleration at ``psi``, each repeated ``rows`` times.
+
+    ``None`` unless the input is the blade pitch (case I): elsewhere it moves massless
+    elements only, and the kernel ignores its rate.
+    """
+    if not rotor.control.system.input_is_blade_pitch:
+        return None
+    return eq.control_rates(np.repeat(psi, rows), Omega)
+
+
 def _linearize(
     rotor: RotorModel, eq: PeriodicEquilibrium, psi: Array, tip_stiffnesses: Array | None
 ) -> list[LinearSystem]:
@@ -965,6 +1054,7 @@ def _linearize(
         np.repeat(eq.control_inputs(psi), rows),
         eq.induced_inflow_ratio,
         flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, np.repeat(psi, rows)),
+        control_rates=_repeated_rates(eq, psi, Omega, rows, rotor),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).reshape(n, rows, 6)
     Hm = loads.pose.H.reshape(n, rows, 3, 3)

@@ -98,8 +98,9 @@ def _blade_rows(
         psi_real = np.asarray(psi_k).real
         hub = flight_hub(rotor, fl.advance_ratio, fl.shaft_angle, psi_real)
         loads = blade_loads(
-            rotor, q, qd, qdd, fl.control_inputs(psi_real), fl.induced_inflow_ratio, hub
-        )
+            rotor, q, qd, qdd, fl.control_inputs(psi_real), fl.induced_inflow_ratio, hub,
+            control_rates=fl.control_rates(psi_real, rotor.blade.rotor_speed),
+        )  # fmt: skip
     elif nu is None:
         loads = blade_loads(rotor, q, qd, qdd, eq.control_input, eq.inflow_ratio, hub)
     else:

@@ -37,8 +37,8 @@ Array = NDArray[Any]
 
 #: Steps per revolution of the monodromy matrix about the orbit (fourth-order Magnus,
 #: :func:`_orbit_floquet_start`). Measured at mu = 0.3 (nominal): the lag exponent's
-#: sigma from the multiplier is 0.245102 1/s at 64 steps, 0.245058 at 128, 0.245055 at
-#: 256 (Hill's method on the analysis' linearization: 0.245086); the start's vector
+#: sigma from the multiplier is 0.244216 1/s at 64 steps, 0.244190 at 128, 0.244190 at
+#: 256 (Hill's method on the analysis' linearization: 0.244219); the start's vector
 #: moves by 2e-3 of the amplitude from 64 to 128 steps (the reverse-flow kink of the
 #: orbit's airloads slows the order), which puts a share of that size of other modes
 #: into the start. One second for the 128 evaluations of the Jacobian.
