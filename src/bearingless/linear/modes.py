@@ -17,6 +17,7 @@ builds them with :func:`modes_from_eigenvectors`.
 
 from __future__ import annotations
 
+import functools
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -364,11 +365,16 @@ def modes_from_eigenvectors(
     part = np.zeros((s.size, n_dof))
     if n_dof:
         peak = V[np.argmax(energy, axis=0), np.arange(s.size)]
-        phase = np.ones(s.size, dtype=np.complex128)
-        phase[has_disp] = peak[has_disp] / np.abs(peak[has_disp])
-        norm = np.sqrt(np.where(has_disp, total, 1.0))
+        if has_disp.all():  # the common case: the same numbers, fewer steps
+            phase = peak / np.abs(peak)
+            norm = np.sqrt(total)
+            part[:] = (energy / total).T
+        else:
+            phase = np.ones(s.size, dtype=np.complex128)
+            phase[has_disp] = peak[has_disp] / np.abs(peak[has_disp])
+            norm = np.sqrt(np.where(has_disp, total, 1.0))
+            part[has_disp] = (energy[:, has_disp] / total[has_disp]).T
         V = V / (phase * norm)[None, :]
-        part[has_disp] = (energy[:, has_disp] / total[has_disp]).T
 
     label_map = {} if labels is None else labels
     raw = ["state"] * s.size
@@ -498,6 +504,14 @@ def motion_shares(
 _SMALLEST_SHARE = 1e-30
 
 
+@functools.lru_cache(maxsize=32)
+def _slots(capacity: tuple[int, ...]) -> NDArray[np.intp]:
+    """Return the motion of each slot: motion ``f`` repeated ``capacity[f]`` times (read-only)."""
+    slots = np.repeat(np.arange(len(capacity)), capacity)
+    slots.setflags(write=False)
+    return slots
+
+
 def assign_motions(shares: ArrayLike, capacity: Sequence[int | None]) -> NDArray[np.intp]:
     r"""Return the motion that names each mode: the likeliest assignment, by count.
 
@@ -565,7 +579,7 @@ def assign_motions(shares: ArrayLike, capacity: Sequence[int | None]) -> NDArray
         theirs = e[:, states].sum(axis=1) >= e[:, ~states].max(axis=1)
         left = np.where(theirs, own, other)
     out = np.asarray(left, dtype=np.intp)
-    slots = np.repeat(np.arange(len(cap)), cap)
+    slots = _slots(tuple(cap))
     if slots.size and e.shape[0]:
         score = np.log(np.maximum(e[:, slots], _SMALLEST_SHARE))
         rows, cols = linear_sum_assignment(score, maximize=True)
