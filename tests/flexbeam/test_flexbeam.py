@@ -664,6 +664,33 @@ def test_integrator_order_of_each_tableau(name: str, order: int) -> None:
     assert abs(-log_slope(steps, err) - order) < 0.7, err
 
 
+def test_shooting_integration_with_the_grid_table_equals_the_direct_one() -> None:
+    """A shooting state's integration, compliances from the grid's table, is kernel.integrate's.
+
+    The table (``kernel.stage_compliances``, kept in ``Grid.stages``) holds the numbers
+    that the interpolation at each stage computes: the states and sensitivities agree
+    bit for bit, and the table is made once per grid and tableau.
+    """
+    from bearingless.flexbeam.shooting import TABLEAU, Shooting, segment_nodes
+
+    props, (A, b, c) = PROPS_3D, TABLEAU
+    g = grid(props, 32)
+    sh = Shooting(g, segment_nodes(g, 0.0))
+    sh.start(F_3D, M_3D, None)
+    sh.integrate(True, True)
+    n = g.nodes.size - 1
+    y = np.r_[np.zeros(3), props.C_hub_root.ravel(), sh.Ms[0]]
+    Y, P, ys = np.zeros((6, 15)), np.zeros((3, 6)), np.empty((n + 1, 15))
+    Y[0:3, 12:15] = np.eye(3)  # the root moment, then the force, as integrate_segments
+    P[:, 3:6] = np.eye(3)
+    kernel.integrate(g.nodes, g.seg, g.st, g.tab, A, b, c, 0, n, y, F_3D, Y, P, ys)
+    assert np.array_equal(sh.yend[0], y)
+    assert np.array_equal(sh.Yend[0, 3:9], Y)
+    assert np.array_equal(sh.ys, ys)
+    assert c.tobytes() in g.stages
+    assert Shooting(g, sh.sn)._segments[1] is sh._segments[1]  # made once per grid
+
+
 # --------------------------------------------------------------------------- sections
 
 

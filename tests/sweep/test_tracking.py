@@ -271,3 +271,26 @@ def test_tracks_are_named_by_their_majority_label_once_each() -> None:
     # absent points (-1) do not count
     order = np.array([[0, -1], [0, 1], [0, 1]], dtype=np.intp)
     assert _names(order, [at("p"), at("p", "q"), at("q", "p")]) == ["p", "q"]
+
+
+def test_order_test_on_floats_agrees_with_numpy() -> None:
+    """The common case of ``_swapped`` on Python floats: numpy's test, case by case.
+
+    Stable sort of the frequencies of ``a`` and strictly increasing frequencies of the
+    assigned modes of ``b``, with ties, signed zeros and unassigned modes (seeded);
+    with a NaN frequency the float test answers False, and ``_swapped`` asks numpy.
+    """
+    from bearingless.sweep.tracking import _order_kept
+
+    rng = np.random.default_rng(15)
+    values = np.array([-0.0, 0.0, 1.0, 2.0, 2.0, 3.5, np.nextafter(2.0, 3.0)])
+    for _ in range(2000):
+        n = int(rng.integers(1, 7))
+        om_a, om_b = rng.choice(values, n), rng.choice(values, n)
+        target = rng.permutation(n)
+        target[rng.random(n) < 0.2] = -1
+        rows = np.flatnonzero(target >= 0)
+        order = np.argsort(om_a[rows], kind="stable")
+        expected = bool(np.all(np.diff(om_b[target[rows]][order]) > 0.0))
+        assert _order_kept(om_a.tolist(), om_b.tolist(), target.tolist()) == expected
+    assert not _order_kept([1.0, float("nan")], [1.0, 2.0], [0, 1])
