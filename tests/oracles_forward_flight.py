@@ -237,7 +237,12 @@ class FlapBlade:
 
 @dataclass(frozen=True)
 class FlightCondition:
-    """Advance ratio mu, inflow ratio lambda (down), collective at the shaft, twist, cyclic."""
+    r"""Advance ratio mu, inflow ratio lambda (down), collective at the shaft, twist, cyclic.
+
+    ``inflow_cos``, ``inflow_sin``: a linear inflow :math:`\lambda + x(\lambda_c\cos\psi +
+    \lambda_s\sin\psi)` (Drees' with :math:`\lambda_c = k_x\lambda_i`,
+    :math:`\lambda_s = k_y\lambda_i`), ``x = r/R``.
+    """
 
     advance_ratio: float
     inflow_ratio: float = 0.0
@@ -245,6 +250,8 @@ class FlightCondition:
     twist: float = 0.0
     cyclic_cos: float = 0.0
     cyclic_sin: float = 0.0
+    inflow_cos: float = 0.0
+    inflow_sin: float = 0.0
 
 
 def span_integral(p: int, q: int, d: Array | float, a: Array | float, b: Array | float) -> Array:
@@ -346,7 +353,8 @@ def flap_forcing(blade: FlapBlade, flight: FlightCondition, psi: Array | float) 
     -------
     ndarray
         :math:`\frac{\gamma}{2}\int w(x-e)[u_T^2\theta - u_T\lambda + u_T\frac c2\theta']dx`,
-        with :math:`x = (x - e) + e` for the twist term.
+        with :math:`x = (x - e) + e` for the twist term and for the linear inflow
+        :math:`\lambda = \lambda_0 + x(\lambda_c\cos\psi + \lambda_s\sin\psi)`.
     """
     psi = np.asarray(psi, dtype=float)
     mu, e = flight.advance_ratio, blade.hinge_offset
@@ -356,10 +364,12 @@ def flap_forcing(blade: FlapBlade, flight: FlightCondition, psi: Array | float) 
     I22 = lifting_integral(blade, mu, psi, 2, 2)
     I11 = lifting_integral(blade, mu, psi, 1, 1)
     pitch = (theta_c + flight.twist * e) * I12 + flight.twist * I22
+    gradient = flight.inflow_cos * np.cos(psi) + flight.inflow_sin * np.sin(psi)
+    linear = gradient * (lifting_integral(blade, mu, psi, 2, 1) + e * I11)
     return (
         0.5
         * blade.lock_number
-        * (pitch + (0.5 * blade.chord * theta_rate - flight.inflow_ratio) * I11)
+        * (pitch + (0.5 * blade.chord * theta_rate - flight.inflow_ratio) * I11 - linear)
     )
 
 

@@ -166,10 +166,13 @@ def _flight_lines(flight: PeriodicEquilibrium | None) -> list[str]:
         return []
     t1c, t1s = flight.cyclic
     beta = flight.harmonics()[:3, 4]
+    drees = ""
+    if flight.drees is not None:
+        drees = f" (Drees: k_x = {flight.drees[0]:.4g}, k_y = {flight.drees[1]:.4g})"
     return [
         f"forward flight: mu = {flight.advance_ratio:.4g}, alpha_s = {flight.shaft_angle:.4g} rad, "
         f"cyclic theta_1c = {t1c:.5f}, theta_1s = {t1s:.5f} rad ({flight.trim}), "
-        f"inflow ratio = {flight.inflow_ratio:.4f}",
+        f"inflow ratio = {flight.inflow_ratio:.4f}{drees}",
         f"  tip flap beta = {beta[0]:.5f} + {beta[1]:.5f} cos psi + {beta[2]:.5f} sin psi rad "
         f"[{flight.harmonic_count} harmonics; mean state above]",
     ]

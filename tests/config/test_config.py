@@ -83,6 +83,7 @@ DEFAULTS: dict[str, Any] = {
     "aero.airloads": "greenberg",
     "aero.inflow": "momentum",
     "aero.apparent_mass": "pitt_peters",
+    "aero.inflow_distribution": "uniform",
     "aero.tip_loss": 1.0,
     "aero.root_cutout": 0.0,
     "aero.stall_angle": 0.2,
@@ -251,6 +252,7 @@ NON_DEFAULT: dict[str, dict[str, Any]] = {
         "airloads": "lift",
         "inflow": 0.05,
         "apparent_mass": 0.5,
+        "inflow_distribution": "drees",
         "tip_loss": 0.97,
         "root_cutout": 0.5,
         "stall_angle": 0.25,
@@ -438,6 +440,12 @@ BAD_VALUES = [
         r"aero\.apparent_mass = 'tuckerman': must be 'pitt_peters' \| 'uncorrected' or a number",
     ),
     ("aero.apparent_mass", -1.0, r"aero\.apparent_mass = -1(\.0)?: must be >= 0"),
+    (
+        "aero.inflow_distribution",
+        "dress",
+        r"aero\.inflow_distribution = 'dress': must be one of 'uniform' \| 'drees'; "
+        r"did you mean 'drees'\?$",
+    ),
     ("aero.inflow", True, r"aero\.inflow = True: must be 'momentum'"),
     ("aero.tip_loss", 0.0, r"aero\.tip_loss = 0\.0: must be in \(0, 1\]$"),
     ("aero.tip_loss", 1.1, r"aero\.tip_loss = 1\.1: must be in \(0, 1\]$"),

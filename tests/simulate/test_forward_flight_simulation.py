@@ -49,7 +49,8 @@ def _weights(model) -> np.ndarray:
     return np.array([1.0 / length] * 3 + [1.0] * 3)
 
 
-def test_simulation_started_on_the_orbit_stays_on_it() -> None:
+@pytest.mark.parametrize("distribution", ["uniform", "drees"])
+def test_simulation_started_on_the_orbit_stays_on_it(distribution: str) -> None:
     """Three revolutions from the orbit at psi = 0 without disturbance, mu = 0.1.
 
     The harmonic-balance orbit is exact up to its truncation: the harmonics change by
@@ -60,9 +61,11 @@ def test_simulation_started_on_the_orbit_stays_on_it() -> None:
     the orbit, translations over the flexbeam length, angles in rad. Measured 1.1e-10.
     The integrator's share is ``rtol`` times the unit of an undisturbed start, 1e-6:
     1e-11. The check discriminates: the orbit's 1/rev flap and lag are 1e5 times the
-    bound, so any error in the hub motion, the cyclic or the orbit's phase shows.
+    bound, so any error in the hub motion, the cyclic or the orbit's phase shows. With
+    Drees' inflow (``aero.inflow_distribution``) the simulator must fly the orbit's
+    inflow distribution too (its lateral cyclic is 4 times the uniform one's).
     """
-    cfg = load_config("nominal", _flight(0.1))
+    cfg = load_config("nominal", [*_flight(0.1), f'aero.inflow_distribution="{distribution}"'])
     model = simulation_model(cfg)
     flight = model.flight
     assert flight is not None

@@ -174,7 +174,11 @@ FLAP_TOL = 1e-4  # rad, on the extrapolated first-harmonic flapping (docstring b
 
 
 def _trim_config(
-    length: float, mu: float, cyclic: tuple[float, float], amplitude: float = 1.0
+    length: float,
+    mu: float,
+    cyclic: tuple[float, float],
+    amplitude: float = 1.0,
+    distribution: str = "uniform",
 ) -> Config:
     """Return the hinge-limit blade of the trim tests; ``amplitude`` scales pitch, inflow."""
     R = length + BLADE_LENGTH
@@ -201,20 +205,31 @@ def _trim_config(
             f"flight.advance_ratio={mu}",
             "flight.trim=fixed",
             f"flight.cyclic=[{cyclic[0]!r}, {cyclic[1]!r}]",
+            f'aero.inflow_distribution="{distribution}"',
         ],
     )
 
 
+def _drees(mu: float, lam: float) -> tuple[float, float]:
+    """Return Drees' ``(k_x, k_y)`` (Johnson, *Helicopter Theory*, 4.1.3), written out here."""
+    chi = math.atan(mu / lam)
+    return 4.0 / 3.0 * (1.0 - math.cos(chi) - 1.8 * mu**2) / math.sin(chi), -2.0 * mu
+
+
 def _flapping_of_the_oracle_trim(
-    mu: float, amplitude: float = 1.0
+    mu: float, amplitude: float = 1.0, distribution: str = "uniform", oracle_inflow: str = ""
 ) -> tuple[np.ndarray, np.ndarray]:
     """Fly the oracle's cyclic of zero flapping; return it and the model's 1/rev flap.
 
-    The flap ``(beta_1c, beta_1s)`` is extrapolated to ``l = 0`` from ``LENGTHS``.
+    The flap ``(beta_1c, beta_1s)`` is extrapolated to ``l = 0`` from ``LENGTHS``. The
+    oracle's inflow is the model's (``distribution``) unless ``oracle_inflow`` names
+    another.
     """
+    lam = amplitude * TRIM_LAMBDA
+    kx, ky = _drees(mu, lam) if (oracle_inflow or distribution) == "drees" else (0.0, 0.0)
     results = []
     for length in LENGTHS:
-        cfg = _trim_config(length, mu, (0.0, 0.0), amplitude)
+        cfg = _trim_config(length, mu, (0.0, 0.0), amplitude, distribution)
         nu2 = 1.0 + 1e3 / (cfg.blade.flap_inertia * cfg.rotor_speed**2)
         blade = FlapBlade(
             lock_number=cfg.lock_number,
@@ -223,12 +238,14 @@ def _flapping_of_the_oracle_trim(
             root_cutout=TRIM_CUTOUT,
             reverse_flow="johnson",
         )
-        flight = FlightCondition(mu, amplitude * TRIM_LAMBDA, amplitude * TRIM_PITCH)
+        flight = FlightCondition(
+            mu, lam, amplitude * TRIM_PITCH, inflow_cos=kx * lam, inflow_sin=ky * lam
+        )
         exact = numerical_trim(blade, flight)
-        rotor = RotorModel.from_config(_trim_config(length, mu, exact, amplitude))
+        rotor = RotorModel.from_config(_trim_config(length, mu, exact, amplitude, distribution))
         eq = solve_periodic_equilibrium(rotor)
         results.append(eq.harmonics()[1:3, 4])  # beta_1c, beta_1s
-        if amplitude == 1.0:
+        if amplitude == 1.0 and kx == 0.0:
             classical = classical_trim(mu, TRIM_LAMBDA, TRIM_PITCH, 0.0, cfg.lock_number)[:2]
             # the closed form and the exact trim: O(mu^3) apart (cutout: x0^3 more)
             assert np.abs(np.subtract(classical, exact)).max() < 0.05 * abs(exact[1])
@@ -275,3 +292,34 @@ def test_trim_remainder_is_second_order_in_the_amplitude(mu: float) -> None:
         relative.append(float(np.abs(flap).max() / np.abs(cyclic).max()))
     ratios = [relative[0] / relative[1], relative[1] / relative[2]]
     assert all(3.3 < r < 5.0 for r in ratios), f"mu = {mu}: {relative}, ratios {ratios}"
+
+
+DREES_TOL = 2.5e-5  # rad, first-harmonic flap at a quarter of the trim amplitude
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.2])
+def test_cyclic_of_zero_flapping_with_drees_inflow(mu: float) -> None:
+    r"""Drees' linear inflow (``aero.inflow_distribution = "drees"``) against the oracle's.
+
+    The oracle's flap forcing with the linear inflow
+    :math:`\lambda + x\lambda(k_x\cos\psi + k_y\sin\psi)` (``FlightCondition.inflow_cos``,
+    ``inflow_sin``; its own closed-form check in ``test_forward_flight_oracle.py``), with
+    Drees' coefficients written out in the test (:func:`_drees`). The inflow gradient
+    needs a lateral cyclic several times larger (theta_1c 0.049 against 0.010 rad at
+    mu = 0.2), so the small-angle remainder of the uniform case is larger too: at full
+    amplitude 5.4e-4 rad, second order (relative 7.2e-3, 1.9e-3, 4.8e-4 at amplitudes 1,
+    1/2, 1/4: ratios 3.8, 4.0). At a quarter of the amplitude the model's flap is below
+    2.5e-5 rad (measured 9.5e-6 and 9.2e-6 rad at mu = 0.1, 0.2) and the halving ratio
+    from 1/2 is in [3.3, 5] (4.2, 4.0); the oracle's uniform-inflow cyclic there leaves
+    the model flapping by the inflow's effect (1.2e-2 rad at both, 470 times the
+    tolerance): the distribution is applied, with the oracle's sign and size.
+    """
+    cyclic_half, half = _flapping_of_the_oracle_trim(mu, 0.5, distribution="drees")
+    cyclic, flap = _flapping_of_the_oracle_trim(mu, 0.25, distribution="drees")
+    assert np.abs(flap).max() < DREES_TOL, f"mu = {mu}: beta_1c, beta_1s {flap}"
+    ratio = (np.abs(half).max() / np.abs(cyclic_half).max()) / (
+        np.abs(flap).max() / np.abs(cyclic).max()
+    )
+    assert 3.3 < ratio < 5.0, f"mu = {mu}: ratio {ratio}"
+    _, wrong = _flapping_of_the_oracle_trim(mu, 0.25, distribution="drees", oracle_inflow="uniform")
+    assert np.abs(wrong).max() > 20 * DREES_TOL, f"mu = {mu}: {wrong}"

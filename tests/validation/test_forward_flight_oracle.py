@@ -286,6 +286,46 @@ def test_classical_trim_against_the_exact_periodic_response() -> None:
     assert errors[0] < 2e-6
 
 
+@pytest.mark.parametrize("mu", [0.1, 0.3])
+def test_linear_inflow_forcing_by_quadrature(mu: float) -> None:
+    """The linear inflow's flap forcing against the integral by adaptive quadrature.
+
+    ``-(gamma/2) int w (x - e) u_T x (lambda_c cos psi + lambda_s sin psi) dx`` with the
+    Johnson reverse-flow sign, to 1e-12.
+    """
+    blade = FlapBlade(lock_number=8.0, hinge_offset=0.05, reverse_flow="johnson")
+    lc, ls = 0.03, -0.02
+    uniform = FlightCondition(mu, 0.04, 0.1)
+    linear = FlightCondition(mu, 0.04, 0.1, inflow_cos=lc, inflow_sin=ls)
+    x0, B = blade.span
+    e = blade.hinge_offset
+    for psi in np.linspace(0.0, TWO_PI, 7, endpoint=False):
+        got = flap_forcing(blade, linear, psi) - flap_forcing(blade, uniform, psi)
+
+        def integrand(x: float, psi: float = psi) -> float:
+            ut = x + mu * math.sin(psi)
+            return float(np.sign(ut) * (x - e) * ut * x)
+
+        split = min(max(-mu * math.sin(psi), x0), B)
+        value = quad(integrand, x0, split)[0] + quad(integrand, split, B)[0]
+        expected = -0.5 * blade.lock_number * (lc * math.cos(psi) + ls * math.sin(psi)) * value
+        assert abs(got - expected) <= 1e-12 * max(abs(expected), 1e-3)
+
+
+def test_linear_inflow_flapping_in_hover_is_the_closed_form() -> None:
+    """At mu = 0 (e = 0, nu = 1, full span) the inflow lambda_c x cos psi gives beta_1s = -lambda_c.
+
+    The forcing is -(gamma/8) lambda_c cos psi, at resonance with the damping gamma/8:
+    beta = -lambda_c sin psi. Likewise lambda_s x sin psi gives beta_1c = +lambda_s.
+    """
+    blade = FlapBlade(lock_number=8.0)
+    for lc, ls in ((0.02, 0.0), (0.0, 0.015)):
+        flight = FlightCondition(0.0, 0.0, 0.0, inflow_cos=lc, inflow_sin=ls)
+        psi, beta = periodic_response(blade, flight)
+        _, b1c, b1s = response_harmonics(psi, beta)
+        assert_allclose([b1c, b1s], [ls, -lc], atol=1e-9)
+
+
 @pytest.mark.parametrize("mu", [0.0, 0.2, 0.45])
 def test_thrust_closed_form_by_quadrature(mu: float) -> None:
     """C_T/(sigma a) = (1/2) mean int (u_T^2 theta - u_P u_T) dx, any first-harmonic flapping."""

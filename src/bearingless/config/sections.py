@@ -85,6 +85,8 @@ ANALYSIS_CASES = ("hub_fixed", "air_resonance", "ground_resonance")
 INFLOW_MODELS = ("momentum", "quasi_static", "dynamic")
 #: ``aero.apparent_mass`` by name; a number scales the Pitt-Peters matrix instead.
 APPARENT_MASSES = ("pitt_peters", "uncorrected")
+#: ``aero.inflow_distribution``: the steady inflow over the disk in forward flight.
+INFLOW_DISTRIBUTIONS = ("uniform", "drees")
 #: ``flight.trim``: the cyclic pitch solved for zero mean hub roll and pitch moments, or given.
 FLIGHT_TRIMS = ("zero_moment", "fixed")
 #: The largest ``flight.advance_ratio`` accepted: beyond mu = 1 the whole retreating
@@ -356,6 +358,12 @@ class Aero:
         Choice(APPARENT_MASSES, number=NONNEGATIVE),
         "",
         "M of the dynamic inflow; a number scales the Pitt-Peters matrix",
+    )
+    inflow_distribution: str = key(
+        "uniform",
+        Choice(INFLOW_DISTRIBUTIONS),
+        "",
+        "steady inflow over the disk in forward flight: uniform, or Drees' linear one",
     )
     tip_loss: float = key(1.0, Real(low=0.0, high=1.0, low_open=True), "", "B")
     root_cutout: float = key(0.0, NONNEGATIVE, "m", "from the blade root")

@@ -286,6 +286,7 @@ def _blade_blocks(model: RotorBodyModel, orbit: PeriodicEquilibrium, azimuths: A
         np.repeat(orbit.control_inputs(a), n),
         orbit.induced_inflow_ratio,
         hub,
+        orbit.inflow_gradients(psi_k),
         control_rates=orbit.control_rates(psi_k, Omega),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).imag / _H
@@ -559,6 +560,9 @@ def _inflow_blocks(
     zero = np.zeros((nk * n, 4))
     motion, hub, R, V = _flight_hub_motion(model, psi_k, tile(z), tile(zd), zero, v0, g0)
     d_lam, gradient = inflow_field(psi_k, tile(nu))
+    steady = orbit.inflow_gradients(psi_k)  # Drees' steady inflow, or None (uniform)
+    if steady is not None:
+        gradient = gradient + steady
     loads = blade_loads(
         rotor,
         np.repeat(q0, n, axis=0) + tile(dq),

@@ -151,6 +151,7 @@ def periodic_inflow_systems(
         np.repeat(eq.control_inputs(psi), _ROWS),
         eq.induced_inflow_ratio + np.tile(_STEPS[:, 2 * _N], n),
         flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, np.repeat(psi, _ROWS)),
+        eq.inflow_gradients(np.repeat(psi, _ROWS)),
         control_rates=eq.control_rates(np.repeat(psi, _ROWS), Omega),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).imag.reshape(n, _ROWS, 6) / _H

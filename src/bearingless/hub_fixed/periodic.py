@@ -41,7 +41,18 @@ unknowns are completed by the collective input (its row: the mean of
 ``"fixed"``: ``flight.cyclic``) and the induced inflow (``aero.inflow = "momentum"``:
 Glauert's :math:`\lambda_i\sqrt{\mu^2 + (\mu\tan\alpha_s + \lambda_i)^2} = C_T/2` with the
 mean thrust, Eq. 16.5; a number fixes it). ``H`` grows from 4 by 2 until the harmonics
-change by less than :data:`HARMONIC_TOLERANCE`.
+change by less than :data:`HARMONIC_TOLERANCE`. In case I the blade pitch turns at the
+input's rate :math:`\dot c` (``docs/theory.md`` 16.2: two more complex-step rows, the
+cyclic columns through :math:`\dot c, \ddot c`). With ``aero.inflow_distribution =
+"drees"`` the steady inflow is Drees' linear one (Eq. 16.6),
+
+.. math:: \lambda(r, \psi) = \mu\tan\alpha_s + \lambda_i\Bigl(1 + k_x\frac rR\cos\psi
+          + k_y\frac rR\sin\psi\Bigr), \quad k_x = \tfrac43\Bigl(\tan\frac\chi2
+          - 1.8\mu\sqrt{\mu^2+\lambda^2}\Bigr), \quad k_y = -2\mu,
+
+a function of the unknown :math:`\lambda_i` through :math:`\lambda` and the wake skew
+:math:`\chi`, so that the inflow column carries it (complex steps through the analytic
+:math:`\tan(\chi/2) = (\sqrt{\mu^2+\lambda^2} - |\lambda|)/\mu`).
 
 **Floquet stability** (:func:`periodic_linearization`, :func:`forward_flight_modes`). About
 the periodic orbit the perturbations obey :math:`M(\psi)\ddot x + C(\psi)\dot x +
@@ -242,6 +253,9 @@ class PeriodicEquilibrium:
     angles_of_attack: Array
     target: Target  #: the collective target (``Target.pitch``)
     key: bytes  #: :attr:`RotorModel.key` of the model it was solved for
+    #: Drees' ``(k_x, k_y)`` of the steady inflow (``aero.inflow_distribution =
+    #: "drees"``, Eq. 16.6), ``None`` for uniform inflow [-]
+    drees: tuple[float, float] | None = None
 
     @property
     def harmonic_count(self) -> int:
@@ -299,6 +313,26 @@ class PeriodicEquilibrium:
         return _control_rates(
             self.control_gain, *self.cyclic, np.asarray(psi, dtype=float), rotor_speed
         )
+
+    def inflow_gradients(self, psi: Array) -> Array | None:
+        r"""Return the steady inflow gradient ``(g1, g2)`` at ``psi``, or ``None`` (uniform).
+
+        Parameters
+        ----------
+        psi
+            Azimuths [rad], shape (n,).
+
+        Returns
+        -------
+        ndarray or None
+            (n, 2): Drees' :math:`\lambda_i(k_x\cos\psi + k_y\sin\psi)` and
+            :math:`\lambda_i(k_y\cos\psi - k_x\sin\psi)`, the gradients along the
+            blade's ``n1`` and ``n2`` of the airloads' linear inflow (Eq. 16.6).
+        """
+        if self.drees is None:
+            return None
+        kx, ky = self.drees
+        return _drees_gradients(self.induced_inflow_ratio, kx, ky, np.asarray(psi, dtype=float))
 
     def mean_state(self, rotor: RotorModel) -> Equilibrium:
         """Return the revolution's mean as an :class:`Equilibrium` (tables, blade loading).
@@ -361,7 +395,27 @@ class PeriodicEquilibrium:
             "tip_harmonics": {
                 name: coefficients[:, i].tolist() for i, name in enumerate(BLADE_DOFS)
             },
-        }
+        } | ({} if self.drees is None else {"drees": [float(k) for k in self.drees]})
+
+
+def _drees_coefficients(mu: float, lam_total: Any) -> tuple[Any, float]:
+    r"""Return Drees' ``(k_x, k_y)`` at the total inflow ``lam_total`` (complex steps pass).
+
+    :func:`bearingless.rotor.drees_inflow_gradients` in a form analytic in
+    :math:`\lambda`: :math:`\tan(\chi/2) = (\sqrt{\mu^2 + \lambda^2} - |\lambda|)/\mu`,
+    ``mu > 0``.
+    """
+    sign = np.where(np.real(lam_total) < 0.0, -1.0, 1.0)
+    root = np.sqrt(mu * mu + lam_total * lam_total)
+    kx = 4.0 / 3.0 * ((root - sign * lam_total) / mu - 1.8 * mu * root)
+    return kx, -2.0 * mu
+
+
+def _drees_gradients(lam_i: Any, kx: Any, ky: float, psi: Array) -> Array:
+    """Return ``(g1, g2)`` (n, 2) of Drees' inflow in the blade's rotating axes (Eq. 16.6)."""
+    cos, sin = np.cos(psi), np.sin(psi)
+    out: Array = np.stack([lam_i * (kx * cos + ky * sin), lam_i * (ky * cos - kx * sin)], axis=-1)
+    return out
 
 
 def _control_rates(
@@ -409,6 +463,7 @@ class _Problem:
     cyclic: tuple[float, float]  #: given (fixed) or starting (zero_moment) cyclic [rad]
     solve_inflow: bool
     fixed_inflow: float  #: lambda_i when not solved [-]
+    drees: bool  #: Drees' linear steady inflow (``aero.inflow_distribution``)
     gain: float  #: g_c
     #: complex-step rows per azimuth: ``_ROWS``, or ``_ROWS + 2`` with the input's rate
     #: and acceleration when the input is the blade pitch (case I)
@@ -470,6 +525,7 @@ def _problem(rotor: RotorModel) -> _Problem:
         cyclic=(float(flight.cyclic[0]), float(flight.cyclic[1])),
         solve_inflow=rotor.inflow_is_solved,
         fixed_inflow=rotor.fixed_inflow_ratio(),
+        drees=cfg.aero.inflow_distribution == "drees" and float(flight.advance_ratio) > 0.0,
         gain=float(gain),
         rows=_ROWS + 2 if system.input_is_blade_pitch else _ROWS,
         scale=scale,
@@ -517,7 +573,12 @@ def _residual(
             np.repeat(rate, rows) + np.tile(steps[:, _RATE_ROW], N),
             np.repeat(acceleration, rows) + np.tile(steps[:, _ACCELERATION_ROW], N),
         )
-    loads = blade_loads(rotor, Q, QD, QDD, C, LAM, hub, control_rates=rates)
+    gradient = None
+    if p.drees:
+        # Drees' steady inflow, a function of the (complex-stepped) lambda_i (Eq. 16.6)
+        kx, ky = _drees_coefficients(p.mu, p.mu * math.tan(p.alpha_s) + LAM)
+        gradient = _drees_gradients(LAM, kx, ky, np.repeat(psi, rows))
+    loads = blade_loads(rotor, Q, QD, QDD, C, LAM, hub, gradient, control_rates=rates)
     L = np.concatenate([loads.force, loads.moment], axis=1).reshape(N, rows, 6)
     H = loads.pose.H.reshape(N, rows, 3, 3)
     C_el = loads.pose.C_el.reshape(N, rows, 3, 3)[:, 0].real
@@ -921,6 +982,11 @@ def solve_periodic_equilibrium(
         angles_of_attack=np.where(forward_flow(rotor, p.mu, psi), it.alpha, -np.inf).max(axis=0),
         target=Target.pitch(p.target),
         key=rotor.key,
+        drees=(
+            (float(_drees_coefficients(p.mu, p.mu * math.tan(p.alpha_s) + lam)[0]), -2.0 * p.mu)
+            if p.drees
+            else None
+        ),
     )
 
 
@@ -1054,6 +1120,7 @@ def _linearize(
         np.repeat(eq.control_inputs(psi), rows),
         eq.induced_inflow_ratio,
         flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, np.repeat(psi, rows)),
+        eq.inflow_gradients(np.repeat(psi, rows)),
         control_rates=_repeated_rates(eq, psi, Omega, rows, rotor),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).reshape(n, rows, 6)

@@ -99,6 +99,7 @@ def _blade_rows(
         hub = flight_hub(rotor, fl.advance_ratio, fl.shaft_angle, psi_real)
         loads = blade_loads(
             rotor, q, qd, qdd, fl.control_inputs(psi_real), fl.induced_inflow_ratio, hub,
+            fl.inflow_gradients(psi_real),
             control_rates=fl.control_rates(psi_real, rotor.blade.rotor_speed),
         )  # fmt: skip
     elif nu is None:
