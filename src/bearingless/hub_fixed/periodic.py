@@ -52,7 +52,7 @@ cyclic columns through :math:`\dot c, \ddot c`). With ``aero.inflow_distribution
 
 a function of the unknown :math:`\lambda_i` through :math:`\lambda` and the wake skew
 :math:`\chi`, so that the inflow column carries it (complex steps through the analytic
-:math:`\tan(\chi/2) = (\sqrt{\mu^2+\lambda^2} - |\lambda|)/\mu`).
+:math:`\tan(\chi/2) = \mu/(\sqrt{\mu^2+\lambda^2} + |\lambda|)`).
 
 **Floquet stability** (:func:`periodic_linearization`, :func:`forward_flight_modes`). About
 the periodic orbit the perturbations obey :math:`M(\psi)\ddot x + C(\psi)\dot x +
@@ -402,12 +402,12 @@ def _drees_coefficients(mu: float, lam_total: Any) -> tuple[Any, float]:
     r"""Return Drees' ``(k_x, k_y)`` at the total inflow ``lam_total`` (complex steps pass).
 
     :func:`bearingless.rotor.drees_inflow_gradients` in a form analytic in
-    :math:`\lambda`: :math:`\tan(\chi/2) = (\sqrt{\mu^2 + \lambda^2} - |\lambda|)/\mu`,
-    ``mu > 0``.
+    :math:`\lambda` and free of cancellation near hover:
+    :math:`\tan(\chi/2) = \mu/(\sqrt{\mu^2 + \lambda^2} + |\lambda|)`.
     """
     sign = np.where(np.real(lam_total) < 0.0, -1.0, 1.0)
     root = np.sqrt(mu * mu + lam_total * lam_total)
-    kx = 4.0 / 3.0 * ((root - sign * lam_total) / mu - 1.8 * mu * root)
+    kx = 4.0 / 3.0 * (mu / (root + sign * lam_total) - 1.8 * mu * root)
     return kx, -2.0 * mu
 
 
