@@ -36,6 +36,7 @@ import math
 import multiprocessing
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -243,16 +244,28 @@ def command_line(preset: str, vary: str, repeat: int) -> None:
 
 def _cli_seconds(argv: list[str]) -> tuple[float, float]:
     """Run ``python -m bearingless sweep ARGV``; return (wall time, sweep time printed) [s]."""
+    wall, printed, _ = _cli_run(argv)
+    return wall, printed
+
+
+def _cli_run(argv: list[str]) -> tuple[float, float, float]:
+    """Run ``python -m bearingless sweep ARGV``; return wall, printed sweep and CPU time [s].
+
+    The CPU time is the child's user + system time (``RUSAGE_CHILDREN``).
+    """
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     run = subprocess.run(
         [sys.executable, "-m", "bearingless", "sweep", *argv], capture_output=True, text=True
     )
     wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if run.returncode != 0:
         raise RuntimeError(f"sweep {' '.join(argv)}: exit {run.returncode}: {run.stderr}")
     out = run.stdout
     found = re.search(r"failed, ([0-9.]+) s$", out.splitlines()[0])
-    return wall, float(found.group(1)) if found else math.nan
+    return wall, float(found.group(1)) if found else math.nan, cpu
 
 
 _FORMATS = ("", ".csv", ".json", ".sqlite")
@@ -301,22 +314,32 @@ def slope(preset: str, vary: str, repeat: int, formats: tuple[str, ...] = _FORMA
     """Per-point cost of a command-line sweep: the slope between 31 and 241 points [ms].
 
     Without ``--out`` and with each of ``formats`` (default: CSV, JSON and the store);
-    the start-up cancels.
+    the start-up cancels. The two sizes alternate within each repeat (so that a change
+    of the machine's speed hits both), and the slope is given of the best wall times and
+    of the best CPU times of the processes. On 2026-12-21 the same command gave 0.3 to
+    4.3 ms per point (wall) within an hour, and later 6.0 wall and 6.0 CPU while the VM
+    ran about 3x slower (LAPACK timings 2.2x): the CPU time does not remove a slow
+    host, compare revisions alternated in one run instead.
     """
     for fmt in formats:
-        best = {}
-        for n in (31, 241):
-            times = []
-            for _ in range(repeat):
+        wall: dict[int, list[float]] = {31: [], 241: []}
+        cpu: dict[int, list[float]] = {31: [], 241: []}
+        for _ in range(repeat):
+            for n in (31, 241):
                 with tempfile.TemporaryDirectory() as where:
                     argv = [preset, "--vary", f"{vary}:{n}"]
                     if fmt:
                         argv += ["--out", os.path.join(where, f"s{fmt}")]
-                    times.append(_cli_seconds(argv)[0])
-            best[n] = min(times)
-        per = 1e3 * (best[241] - best[31]) / 210
+                    w, _, c = _cli_run(argv)
+                    wall[n].append(w)
+                    cpu[n].append(c)
+        per_wall = 1e3 * (min(wall[241]) - min(wall[31])) / 210
+        per_cpu = 1e3 * (min(cpu[241]) - min(cpu[31])) / 210
         label = f"--out s{fmt}" if fmt else "no --out"
-        print(f"  {preset} {vary}, {label:<14}: {per:6.2f} ms per point (31 -> 241 points)")
+        print(
+            f"  {preset} {vary}, {label:<14}: {per_wall:6.2f} ms per point wall, "
+            f"{per_cpu:6.2f} ms CPU (31 -> 241 points)"
+        )
 
 
 def figures(repeat: int) -> None:
