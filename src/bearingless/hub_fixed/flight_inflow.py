@@ -46,7 +46,13 @@ from ..rotor import (
     pitt_peters_forward_flight,
 )
 from .linearize import LinearSystem
-from .periodic import PeriodicEquilibrium, _evaluate_fourier, flight_hub, periodic_linearization
+from .periodic import (
+    HILL_MAX_HARMONICS,
+    PeriodicEquilibrium,
+    _evaluate_fourier,
+    flight_hub,
+    periodic_linearization,
+)
 
 __all__ = [
     "forward_flight_collective_gain",
@@ -248,6 +254,7 @@ def forward_flight_inflow_modes(
         labels={**BLADE_MODE_LABELS, **INFLOW_LABELS},
         rtol=rtol,
         first_order=("nu_0",) if dynamic else (),
+        max_harmonics=HILL_MAX_HARMONICS,
     )
     modes = result.modes
     pitch = rotor.control.system.blade_pitch(eq.collective_input)

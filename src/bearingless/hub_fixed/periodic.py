@@ -118,6 +118,10 @@ logger = logging.getLogger(__name__)
 HARMONIC_TOLERANCE = 1e-5
 #: First and largest harmonic truncation ``H`` of the periodic equilibrium [-].
 FIRST_HARMONICS, MAX_HARMONICS = 4, 24
+#: Largest truncation of Hill's method about the orbit (as the coupled analysis's): with
+#: reverse flow on the span the exponents settle slowly (case-IV-T at mu = 0.3 with the
+#: shaft tilted back 0.1 rad: 3.1e-10 from H = 13 to 15, over the 1e-10 asked) [-]
+HILL_MAX_HARMONICS = 23
 
 _N = len(BLADE_DOFS)
 _H = 1e-30  # complex step
@@ -1210,6 +1214,7 @@ def forward_flight_modes(
         weights=weights,
         labels=BLADE_MODE_LABELS,
         rtol=rtol,
+        max_harmonics=HILL_MAX_HARMONICS,
     )
     modes = result.modes
     mean_q = eq.harmonics()[0]
