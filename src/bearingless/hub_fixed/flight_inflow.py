@@ -49,7 +49,6 @@ from .linearize import LinearSystem
 from .periodic import (
     HILL_MAX_HARMONICS,
     PeriodicEquilibrium,
-    _evaluate_fourier,
     flight_hub,
     periodic_linearization,
 )
@@ -92,24 +91,6 @@ def forward_flight_collective_gain(eq: PeriodicEquilibrium, inflow: InflowModel)
     return float(V / L[0, 0])
 
 
-def _orbit(eq: PeriodicEquilibrium, Omega: float, psi: Array) -> tuple[Array, Array, Array]:
-    """Return ``q, q_dot, q_ddot`` of the orbit's trigonometric interpolant at ``psi``."""
-    coefficients = eq.harmonics()
-    H = (coefficients.shape[0] - 1) // 2
-    m = np.arange(1, H + 1)
-    d1 = np.zeros_like(coefficients)
-    d1[1::2] = m[:, None] * coefficients[2::2]
-    d1[2::2] = -m[:, None] * coefficients[1::2]
-    d2 = np.zeros_like(coefficients)
-    d2[1::2] = m[:, None] * d1[2::2]
-    d2[2::2] = -m[:, None] * d1[1::2]
-    return (
-        _evaluate_fourier(coefficients, psi),
-        Omega * _evaluate_fourier(d1, psi),
-        Omega**2 * _evaluate_fourier(d2, psi),
-    )
-
-
 def periodic_inflow_systems(
     rotor: RotorModel, eq: PeriodicEquilibrium, psi: Array, inflow: InflowModel
 ) -> list[LinearSystem]:
@@ -147,7 +128,7 @@ def periodic_inflow_systems(
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
     base = periodic_linearization(rotor, eq, psi)
     Omega = rotor.blade.rotor_speed
-    q, qd, qdd = _orbit(eq, Omega, psi)
+    q, qd, qdd = eq.orbit(psi, Omega)
     n = psi.size
     loads = blade_loads(
         rotor,

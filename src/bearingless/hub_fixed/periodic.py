@@ -297,6 +297,37 @@ class PeriodicEquilibrium:
         )
         return out
 
+    def orbit(self, psi: Array, rotor_speed: float) -> tuple[Array, Array, Array]:
+        r"""Return ``q``, its time rate and acceleration on the orbit at ``psi``.
+
+        Parameters
+        ----------
+        psi
+            Azimuths [rad], shape (n,).
+        rotor_speed
+            :math:`\Omega` [rad/s].
+
+        Returns
+        -------
+        tuple of ndarray
+            Each (n, 6) [m, rad; /s; /s^2]: the trigonometric interpolant of the
+            harmonics and :math:`\Omega\,d/d\psi`, :math:`\Omega^2 d^2/d\psi^2` of it.
+        """
+        coefficients = self.harmonics()
+        H = (coefficients.shape[0] - 1) // 2
+        m = np.arange(1, H + 1)
+        d1 = np.zeros_like(coefficients)  # d/dpsi of the series
+        d1[1::2] = m[:, None] * coefficients[2::2]
+        d1[2::2] = -m[:, None] * coefficients[1::2]
+        d2 = np.zeros_like(coefficients)
+        d2[1::2] = m[:, None] * d1[2::2]
+        d2[2::2] = -m[:, None] * d1[1::2]
+        return (
+            _evaluate_fourier(coefficients, psi),
+            rotor_speed * _evaluate_fourier(d1, psi),
+            rotor_speed**2 * _evaluate_fourier(d2, psi),
+        )
+
     def control_rates(self, psi: Array, rotor_speed: float) -> tuple[Array, Array]:
         r"""Return the time rate and acceleration of the control input at ``psi``.
 
@@ -1081,19 +1112,6 @@ def _tip_stiffness_series(eq: PeriodicEquilibrium, psi: Array) -> Array:
     return out
 
 
-def _repeated_rates(
-    eq: PeriodicEquilibrium, psi: Array, Omega: float, rows: int, rotor: RotorModel
-) -> tuple[Array, Array] | None:
-    """Return the input's rate and acceleration at ``psi``, each repeated ``rows`` times.
-
-    ``None`` unless the input is the blade pitch (case I): elsewhere it moves massless
-    elements only, and the kernel ignores its rate.
-    """
-    if not rotor.control.system.input_is_blade_pitch:
-        return None
-    return eq.control_rates(np.repeat(psi, rows), Omega)
-
-
 def _linearize(
     rotor: RotorModel, eq: PeriodicEquilibrium, psi: Array, tip_stiffnesses: Array | None
 ) -> list[LinearSystem]:
@@ -1101,18 +1119,7 @@ def _linearize(
     model = rotor.blade
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
     Omega = model.rotor_speed
-    coefficients = eq.harmonics()
-    H = (coefficients.shape[0] - 1) // 2
-    m = np.arange(1, H + 1)
-    d1 = np.zeros_like(coefficients)  # d/dpsi of the series
-    d1[1::2] = m[:, None] * coefficients[2::2]
-    d1[2::2] = -m[:, None] * coefficients[1::2]
-    d2 = np.zeros_like(coefficients)
-    d2[1::2] = m[:, None] * d1[2::2]
-    d2[2::2] = -m[:, None] * d1[1::2]
-    q = _evaluate_fourier(coefficients, psi)
-    qd = Omega * _evaluate_fourier(d1, psi)
-    qdd = Omega**2 * _evaluate_fourier(d2, psi)
+    q, qd, qdd = eq.orbit(psi, Omega)
     n = psi.size
     rows = 3 * _N
     steps = _STEPS[:rows, : 3 * _N]
@@ -1125,7 +1132,7 @@ def _linearize(
         eq.induced_inflow_ratio,
         flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, np.repeat(psi, rows)),
         eq.inflow_gradients(np.repeat(psi, rows)),
-        control_rates=_repeated_rates(eq, psi, Omega, rows, rotor),
+        control_rates=eq.control_rates(np.repeat(psi, rows), Omega),
     )
     L = np.concatenate([loads.force, loads.moment], axis=1).reshape(n, rows, 6)
     Hm = loads.pose.H.reshape(n, rows, 3, 3)
