@@ -73,35 +73,28 @@ def test_inflow_column_carries_the_distribution(preset: str) -> None:
     kx, ky = _drees_coefficients(eq.advance_ratio, eq.inflow_ratio + 1j * H)
     q = eq.q
     qd, qdd = (Omega * D) @ q, (Omega**2 * (D @ D)) @ q
-    loads = blade_loads(
-        rotor,
-        q,
-        qd,
-        qdd,
-        eq.control_inputs(psi),
-        lam,
-        flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, psi),
-        _drees_gradients(lam, kx, ky, psi),
-        control_rates=eq.control_rates(psi, Omega),
-    )
-    L = np.concatenate([loads.force, loads.moment], axis=1).imag / H
-    T = np.tile(np.eye(_N), (psi.size, 1, 1))
-    T[:, ROTATION, ROTATION] = loads.pose.H.real
-    expected = np.einsum("kji,kj->ki", T, L).ravel()
+
+    def rows(gradient: np.ndarray) -> np.ndarray:
+        """Return the 6 N blade rows T^T dL_b/dlambda_i of the complex step for a gradient."""
+        loads = blade_loads(
+            rotor,
+            q,
+            qd,
+            qdd,
+            eq.control_inputs(psi),
+            lam,
+            flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, psi),
+            gradient,
+            control_rates=eq.control_rates(psi, Omega),
+        )
+        L = np.concatenate([loads.force, loads.moment], axis=1).imag / H
+        T = np.tile(np.eye(_N), (psi.size, 1, 1))
+        T[:, ROTATION, ROTATION] = loads.pose.H.real
+        return np.einsum("kji,kj->ki", T, L).ravel()
+
+    expected = rows(_drees_gradients(lam, kx, ky, psi))
     column = J[:n6, n6 + _LAM]
     assert_allclose(column, expected, rtol=0.0, atol=1e-12 * np.abs(expected).max())
-    # and the distribution's share of it is not negligible
-    uniform = blade_loads(
-        rotor,
-        q,
-        qd,
-        qdd,
-        eq.control_inputs(psi),
-        lam,
-        flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, psi),
-        _drees_gradients(eq.induced_inflow_ratio, *eq.drees, psi),
-        control_rates=eq.control_rates(psi, Omega),
-    )
-    L_u = np.concatenate([uniform.force, uniform.moment], axis=1).imag / H
-    share = np.einsum("kji,kj->ki", T, L - L_u).ravel()
+    # and the distribution's share of it is not negligible: the gradient held at the orbit
+    share = expected - rows(_drees_gradients(eq.induced_inflow_ratio, *eq.drees, psi))
     assert np.abs(share).max() > 1e-3 * np.abs(expected).max()

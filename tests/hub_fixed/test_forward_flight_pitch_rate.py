@@ -47,7 +47,7 @@ def _columns_by_complex_step(rotor, eq, which: int) -> tuple[np.ndarray, float]:
     cyclic = [complex(c) for c in eq.cyclic]
     cyclic[which] += 1j * H
     eq_c = dataclasses.replace(eq, cyclic=tuple(cyclic))  # type: ignore[arg-type]
-    c = eq.collective_input + eq.control_gain * (cyclic[0] * np.cos(psi) + cyclic[1] * np.sin(psi))
+    c = eq_c.control_inputs(psi)
     rates = eq_c.control_rates(psi, Omega)
     hub = flight_hub(rotor, eq.advance_ratio, eq.shaft_angle, psi)
     loads = blade_loads(rotor, q, qd, qdd, c, eq.induced_inflow_ratio, hub, control_rates=rates)
