@@ -206,20 +206,6 @@ def solve_air_resonance_trim(
     )
 
 
-def _orbit_state(orbit: PeriodicEquilibrium, Omega: float, a: Array) -> tuple[Array, Array, Array]:
-    """Return ``q, q_dot, q_ddot`` of the orbit's Fourier series at the azimuths ``a``."""
-    coef = orbit.harmonics()
-    H = (coef.shape[0] - 1) // 2
-    m = np.arange(1, H + 1)
-    arg = np.outer(a, m)
-    c, s = np.cos(arg), np.sin(arg)
-    qc, qs = coef[1::2], coef[2::2]
-    q = coef[0] + c @ qc + s @ qs
-    d1 = (-s * m) @ qc + (c * m) @ qs
-    d2 = -(c * m**2) @ qc - (s * m**2) @ qs
-    return q, Omega * d1, Omega**2 * d2
-
-
 def _flight_vectors(model: RotorBodyModel, orbit: PeriodicEquilibrium) -> tuple[Array, Array]:
     """Return the flight velocity and gravity in the trim body frame (Eq. 16.21)."""
     blade = model.rotor.blade
@@ -269,7 +255,7 @@ def _blade_blocks(model: RotorBodyModel, orbit: PeriodicEquilibrium, azimuths: A
     Omega = rotor.blade.rotor_speed
     a = np.asarray(azimuths, dtype=float)
     nk, n = a.size, 30
-    q0, qd0, qdd0 = _orbit_state(orbit, Omega, a)
+    q0, qd0, qdd0 = orbit.orbit(a, Omega)
     dq, dqd, dqdd, z, zd, zdd = _load_steps(n)
 
     def tile(x: Array) -> Array:
@@ -542,7 +528,7 @@ def _inflow_blocks(
     Omega = rotor.blade.rotor_speed
     a = np.asarray(azimuths, dtype=float)
     nk, n = a.size, _INFLOW_ROWS
-    q0, qd0, qdd0 = _orbit_state(orbit, Omega, a)
+    q0, qd0, qdd0 = orbit.orbit(a, Omega)
     steps = 1j * _H * np.eye(n)
     dq, dqd, z, zd, nu = (
         steps[:, 0:6],

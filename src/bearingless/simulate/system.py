@@ -105,17 +105,7 @@ class SimulationModel:
         if self.flight is None:
             q = np.tile(self.equilibrium.q, (psi.size, 1))
             return q, np.zeros_like(q), np.zeros_like(q)
-        c = self.flight.harmonics()
-        H = (c.shape[0] - 1) // 2
-        m = np.arange(1, H + 1)
-        arg = np.outer(psi, m)
-        cos, sin = np.cos(arg), np.sin(arg)
-        a, b = c[1::2], c[2::2]  # cosine and sine coefficients (H, 6)
-        Omega = self.rotor_speed
-        q = c[0] + cos @ a + sin @ b
-        qd = Omega * (cos @ (m[:, None] * b) - sin @ (m[:, None] * a))
-        qdd = -(Omega**2) * (cos @ (m[:, None] ** 2 * a) + sin @ (m[:, None] ** 2 * b))
-        return np.asarray(q), np.asarray(qd), np.asarray(qdd)
+        return self.flight.orbit(psi, self.rotor_speed)
 
     @property
     def rotor(self) -> RotorModel:
