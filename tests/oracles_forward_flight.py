@@ -140,6 +140,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -733,3 +734,44 @@ def thrust_over_solidity(
             - 0.5 * inflow_ratio
         )
     )
+
+
+def trigonometric_interpolant(
+    samples: Array, frequency: float, converged: float = 1e-6, tail: int = 8
+) -> Callable[[float], Array]:
+    r"""Return the trigonometric polynomial through periodic samples, as a function of time.
+
+    The transition-matrix oracles of the coupled forward-flight tests sample a periodic
+    system at ``n`` (odd) equally spaced azimuths and integrate its interpolant,
+    :math:`f(t) = \mathrm{Re}\sum_h w_h c_h e^{i h \Omega t}`, :math:`c` the real FFT over
+    ``n``, :math:`w_0 = 1` and :math:`w_h = 2` otherwise (exact at the samples for odd
+    ``n``).
+
+    Parameters
+    ----------
+    samples
+        Shape ``(n, ...)``: the system at the azimuths :math:`2\pi k/n`.
+    frequency
+        :math:`\Omega` [rad/s].
+    converged
+        The interpolant is required converged: the coefficients of the last ``tail``
+        harmonics below ``converged`` times the largest (else AssertionError).
+    tail
+        How many of the last harmonics are checked.
+
+    Returns
+    -------
+    callable
+        ``f(t)``, of shape ``samples.shape[1:]``.
+    """
+    n = samples.shape[0]
+    coef = np.fft.rfft(samples, axis=0) / n
+    assert np.abs(coef[-tail:]).max() < converged * np.abs(coef).max()
+    h = np.arange(coef.shape[0])
+    w = np.where(h == 0, 1.0, 2.0)
+
+    def f(t: float) -> Array:
+        out: Array = np.tensordot(w * np.exp(1j * h * frequency * t), coef, axes=1).real
+        return out
+
+    return f

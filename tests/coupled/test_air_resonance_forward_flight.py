@@ -43,6 +43,7 @@ from bearingless.hub_fixed import (
 from bearingless.io import json_schema
 from bearingless.linear import floquet_hill, floquet_second_order
 from bearingless.rotor import BLADE_DOFS
+from oracles_forward_flight import trigonometric_interpolant
 
 #: a second air-resonance configuration: case III(T) (pitch link, trailing edge) on the
 #: IIA body, below the nominal rotor speed
@@ -114,14 +115,10 @@ def test_hill_equals_the_transition_matrix_of_the_rotating_frame_system(three_bl
     n = 129
     psis = 2.0 * np.pi * np.arange(n) / n
     rotating = orbit_rotating_frame_systems(model, res.orbit, psis, torque=res.torque)
-    samples = np.array([np.stack(rotating(p)) for p in psis])
-    coef = np.fft.rfft(samples, axis=0) / n
-    assert np.abs(coef[-8:]).max() < 1e-6 * np.abs(coef).max()
-    h = np.arange(coef.shape[0])
-    w = np.where(h == 0, 1.0, 2.0)
+    interpolant = trigonometric_interpolant(np.array([np.stack(rotating(p)) for p in psis]), Omega)
 
     def system(t: float):
-        out = np.einsum("h,hmij->mij", w * np.exp(1j * h * Omega * t), coef).real
+        out = interpolant(t)
         return out[0], out[1], out[2]
 
     nb = len(model.body.dofs)

@@ -44,6 +44,7 @@ from bearingless.hub_fixed import (
 )
 from bearingless.linear import floquet_first_order, mixed_order_form
 from bearingless.rotor import BLADE_DOFS, InflowModel, pitt_peters_forward_flight
+from oracles_forward_flight import trigonometric_interpolant
 
 KINDS = ["dynamic", "quasi_static"]
 
@@ -229,15 +230,11 @@ def test_air_resonance_hill_with_inflow_equals_the_transition_matrix() -> None:
     n = 129
     psis = 2.0 * np.pi * np.arange(n) / n
     rotating = orbit_inflow_systems(model, res.orbit, psis, torque=res.torque)
-    samples = np.array([np.stack(rotating(p)) for p in psis])
-    coef = np.fft.rfft(samples, axis=0) / n
-    assert np.abs(coef[-8:]).max() < 1e-6 * np.abs(coef).max()
-    h = np.arange(coef.shape[0])
-    w = np.where(h == 0, 1.0, 2.0)
+    interpolant = trigonometric_interpolant(np.array([np.stack(rotating(p)) for p in psis]), Omega)
     first = [model.dofs.index(name) for name in model.inflow_dofs]
 
     def state(t: float) -> NDArray[np.float64]:
-        M, C, K = np.einsum("h,hmij->mij", w * np.exp(1j * h * Omega * t), coef).real
+        M, C, K = interpolant(t)
         A, E, _ = mixed_order_form(M, C, K, first)
         out: NDArray[np.float64] = np.linalg.solve(E, A)
         return out
