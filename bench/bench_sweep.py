@@ -7,6 +7,7 @@ line; ``bearingless figures`` makes all 13 figures in under 60 s on two cores. R
 
     python bench/bench_sweep.py [--repeat N] [--skip-figures] [--parallel-only] [--storage]
     taskset -c 1 python bench/bench_sweep.py --slope [--repeat N]
+    taskset -c 1 python bench/bench_sweep.py --in-process [--repeat N]
 
 ``--storage`` (issue "Design sweeps at scale"): a 1000-point sweep without ``--out`` and
 with each format (CSV, JSON, the SQLite store), whole processes, their ratios and the
@@ -14,7 +15,9 @@ bytes per point and mode; and the per-point cost of a command-line sweep with an
 without ``--out``, the slope between 31 and 241 points. ``--slope``: those slopes alone,
 without ``--out`` and with ``--out s.csv``, hub fixed (``nominal`` over
 ``analysis.pitch``, goal at most 1.2 ms with ``--out``) and ground resonance
-(``ground-resonance-IIB`` over ``rotor.speed_ratio``).
+(``ground-resonance-IIB`` over ``rotor.speed_ratio``). ``--in-process``: the hub-fixed
+slopes of the command line called in this one process (``bearingless.cli.main``), the
+figure that scatters least here.
 
 Prints, for each measurement, the best of ``N`` repeats (default 3; on a shared machine
 the best is the least disturbed). The parallel comparisons time ``jobs=1`` and
@@ -342,6 +345,49 @@ def slope(preset: str, vary: str, repeat: int, formats: tuple[str, ...] = _FORMA
         )
 
 
+def slope_in_process(preset: str, vary: str, repeat: int) -> None:
+    """Print the slopes of :func:`slope` for the command line run in this process [ms].
+
+    ``bearingless.cli.main`` called with the arguments of the command, its output
+    discarded: the interpreter's start-up, the imports and the numba cache loading are
+    out of the figure (they cancel in the slope anyway) and so is most of the scatter of
+    whole processes on this VM. Without ``--out`` and with ``--out s.csv``, the two
+    sizes alternated in each repeat, the slope of the best times.
+    """
+    import contextlib
+    import io
+
+    from bearingless.cli import main as cli_main
+
+    def run(argv: list[str]) -> float:
+        t0 = time.perf_counter()
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            try:
+                cli_main(["sweep", *argv])
+            except SystemExit as stop:
+                if stop.code:
+                    message = f"bearingless sweep {' '.join(argv)}: exit {stop.code}"
+                    raise RuntimeError(message) from None
+        return time.perf_counter() - t0
+
+    with tempfile.TemporaryDirectory() as where:
+        for fmt in ("", ".csv"):
+            best = {31: math.inf, 241: math.inf}
+            for k in range(repeat + 1):  # the first round warms the caches, not counted
+                for n in (31, 241):
+                    argv = [preset, "--vary", f"{vary}:{n}"]
+                    if fmt:
+                        argv += ["--out", os.path.join(where, f"s{n}{fmt}"), "--force"]
+                    t = run(argv)
+                    if k:
+                        best[n] = min(best[n], t)
+            label = f"--out s{fmt}" if fmt else "no --out"
+            print(
+                f"  {preset} {vary}, {label:<14}: {1e3 * (best[241] - best[31]) / 210:6.3f} ms "
+                "per point (in process, 31 -> 241 points)"
+            )
+
+
 def figures(repeat: int) -> None:
     for jobs in (2, 1):
         times = []
@@ -368,8 +414,17 @@ def main() -> None:
     parser.add_argument(
         "--slope", action="store_true", help="only the per-point slopes, no --out and CSV"
     )
+    parser.add_argument(
+        "--in-process",
+        action="store_true",
+        help="only the hub-fixed slopes, the command line run in this process",
+    )
     args = parser.parse_args()
     print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the start")
+    if args.in_process:
+        slope_in_process("nominal", "analysis.pitch=0:0.3", args.repeat)
+        print(f"load average {os.getloadavg()[0]:.2f} at the end")
+        return
     if args.slope:
         slope("nominal", "analysis.pitch=0:0.3", args.repeat, ("", ".csv"))
         slope("ground-resonance-IIB", "rotor.speed_ratio=0.5:1.2", args.repeat, ("", ".csv"))
