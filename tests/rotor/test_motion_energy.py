@@ -4,7 +4,8 @@ Oracles: the kinetic energy of the relative motion written about the flexbeam ti
 ``T2 = 1/2 m |r_P'|^2 + r_P' . (omega x S) + 1/2 omega . J omega`` (a second form, not
 König's decomposition the code uses); the mass matrix of the linearization in vacuum
 with the lift airloads (no apparent mass), which is that kinetic energy's Hessian; and
-rigid motions whose split is known by construction.
+rigid motions whose split is known by construction; and the numpy implementation that
+the compiled kernel replaced, kept here as the reference of its round-off.
 """
 
 from __future__ import annotations
@@ -14,9 +15,9 @@ import pytest
 from numpy.testing import assert_allclose
 
 from bearingless.config import load_config
-from bearingless.frames import cross
+from bearingless.frames import angular_velocity_matrix, cross, rotation_from_angles
 from bearingless.hub_fixed import RotorModel, linearize_hub_fixed, solve_equilibrium
-from bearingless.rotor import MOTIONS, blade_pose, motion_energy
+from bearingless.rotor import MOTIONS, BladeModel, blade_pose, motion_energy
 
 LAG, FLAP, TORSION, AXIAL = (MOTIONS.index(m) for m in ("lag", "flap", "torsion", "axial"))
 
@@ -107,3 +108,52 @@ def test_a_pitched_blade_still_lags_in_the_plane_of_rotation() -> None:
     blade = rotor.blade
     bound = float(blade.inertia[0, 0] / blade.inertia[2, 2])
     assert 1.0 - e[LAG] / e.sum() <= bound
+
+
+def _motion_energy_numpy(model: BladeModel, q: np.ndarray, pitch: float | None) -> np.ndarray:
+    """motion_energy's formulas by numpy products (the implementation before the kernel)."""
+    zb, bb, tb = model.blade_angles
+    C = (
+        rotation_from_angles(*(float(x) for x in q[3:]))
+        @ model.C_hub_root
+        @ rotation_from_angles(zb, bb, tb if pitch is None else pitch)
+    )
+    H = angular_velocity_matrix(float(q[3]), float(q[4]), float(q[5]))
+    m = model.mass
+    rho = C @ model.first_moment / m
+    J_c = C @ model.inertia @ C.T - m * (float(rho @ rho) * np.eye(3) - np.outer(rho, rho))
+    a1 = C[:, 0]
+    a2 = np.array([-a1[1], a1[0], 0.0]) / np.hypot(a1[0], a1[1])
+    A = np.array([a1, a2, np.cross(a1, a2)])
+    rho_x = np.array([[0.0, -rho[2], rho[1]], [rho[2], 0.0, -rho[0]], [-rho[1], rho[0], 0.0]])
+    V = np.hstack([np.eye(3), -rho_x @ H])
+    W = np.hstack([np.zeros((3, 3)), H])
+    Va, Wa = A @ V, A @ W
+    JWa = (A @ J_c @ A.T) @ Wa
+
+    def rot(i: int) -> np.ndarray:
+        term = np.outer(Wa[i], JWa[i])
+        return 0.5 * (term + term.T)
+
+    def trans(i: int) -> np.ndarray:
+        return m * np.outer(Va[i], Va[i])
+
+    return np.array([trans(1) + rot(2), trans(2) + rot(1), rot(0), trans(0)])
+
+
+@pytest.mark.parametrize("preset", ["nominal", "case-II", "case-III-T", "case-IV-L"])
+def test_the_compiled_kernel_is_the_numpy_formulas(preset: str) -> None:
+    """The compiled motion_energy equals the numpy products to round-off.
+
+    The kernel sums the 3 x 3 products in its own order (BLAS in another): a few
+    dozen roundings of entries of order max |E| (measured 9e-16 of it), bounded here by
+    1e-14, at random poses, rates and pitches, with and without the control's pitch.
+    """
+    rotor = RotorModel.from_config(load_config(preset, ["blade.mass_offset=0.02"]))
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        q = rng.normal(scale=[0.01, 0.02, 0.05, 0.1, 0.1, 0.2])
+        for pitch in (float(rng.uniform(-0.3, 0.3)), None):
+            E = motion_energy(rotor.blade, q, pitch)
+            ref = _motion_energy_numpy(rotor.blade, q, pitch)
+            assert_allclose(E, ref, rtol=0, atol=1e-14 * np.abs(ref).max(), err_msg=preset)

@@ -20,6 +20,7 @@ and re-exported here.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -52,15 +53,18 @@ RCOND_MIN = 1e-12
 
 
 def _square(name: str, a: ArrayLike, n: int | None = None) -> FloatArray:
-    arr = np.asarray(a)
-    if np.iscomplexobj(arr):
-        raise BearinglessError(f"{name}: must be real, got dtype {arr.dtype}")
-    arr = np.asarray(arr, dtype=np.float64)
+    if type(a) is np.ndarray and a.dtype == np.float64:  # the package's own matrices
+        arr: FloatArray = a
+    else:
+        arr = np.asarray(a)
+        if np.iscomplexobj(arr):
+            raise BearinglessError(f"{name}: must be real, got dtype {arr.dtype}")
+        arr = np.asarray(arr, dtype=np.float64)
     if arr.ndim != 2 or arr.shape[0] != arr.shape[1]:
         raise BearinglessError(f"{name}: must be a square matrix, got shape {arr.shape}")
     if n is not None and arr.shape[0] != n:
         raise BearinglessError(f"{name}: must be {n} x {n}, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise BearinglessError(f"{name}: has non-finite entries")
     return arr
 
@@ -152,11 +156,20 @@ def _state_matrix(M_: FloatArray, C_: FloatArray, K_: FloatArray) -> FloatArray:
     n = M_.shape[0]
     _require_nonsingular("M", M_)
     # one solve for both right-hand sides (scipy's lu_solve costs ~0.3 ms of wrapping)
-    MinvKC = np.linalg.solve(M_, np.hstack([K_, C_]))
-    A = np.zeros((2 * n, 2 * n))
-    np.fill_diagonal(A[:n, n:], 1.0)
-    A[n:] = -MinvKC
+    MinvKC = np.linalg.solve(M_, np.concatenate((K_, C_), axis=1))
+    A = np.empty((2 * n, 2 * n))
+    A[:n] = _upper_rows(n)
+    np.negative(MinvKC, out=A[n:])
     return A
+
+
+@functools.lru_cache(maxsize=8)
+def _upper_rows(n: int) -> FloatArray:
+    """Return ``[0 I]``, the first ``n`` rows of every ``2n x 2n`` state matrix (read-only)."""
+    rows = np.zeros((n, 2 * n))
+    np.fill_diagonal(rows[:, n:], 1.0)
+    rows.setflags(write=False)
+    return rows
 
 
 def second_order_modes(
@@ -224,7 +237,7 @@ def second_order_modes(
     keep = np.flatnonzero(s.imag >= 0.0)
     return modes_from_eigenvectors(
         s[keep],
-        V[np.ix_(np.arange(n), keep)],  # the displacements are the first n states
+        V[:n, keep],  # the displacements are the first n states
         dof_names=dof_names,
         weights=w,
         labels=labels,

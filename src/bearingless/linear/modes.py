@@ -339,7 +339,7 @@ def modes_from_eigenvectors(
     if len(set(names)) < n_dof:
         dup = [k for k, c in Counter(names).items() if c > 1]
         raise BearinglessError(f"dof_names: duplicate names {dup}")
-    w = np.asarray(weights, dtype=np.float64).ravel()
+    w = np.array(weights, dtype=np.float64).ravel()  # a copy: the result keeps it
     if w.shape != (n_dof,):
         raise BearinglessError(f"weights: shape {w.shape}, expected ({n_dof},)")
     if not (w > 0.0).all():
@@ -350,8 +350,8 @@ def modes_from_eigenvectors(
     if rotor_speed is not None and not rotor_speed > 0.0:
         raise BearinglessError(f"rotor_speed = {rotor_speed} rad/s: must be > 0")
 
-    flip = s.imag < 0.0
-    if flip.any():  # (an eigen-solution's representatives have none)
+    if (s.imag < 0.0).any():  # (an eigen-solution's representatives have none)
+        flip = s.imag < 0.0
         s = np.where(flip, s.conj(), s)
         V = np.where(flip[None, :], V.conj(), V)
     order = np.lexsort((-s.real, s.imag))
@@ -359,37 +359,41 @@ def modes_from_eigenvectors(
     V = V[:, order]
 
     # Normalize to unit weighted norm; the largest weighted entry real and positive.
-    energy = w[:, None] * np.abs(V) ** 2
+    energy = np.abs(V)
+    energy *= energy
+    energy *= w[:, None]
     total = energy.sum(axis=0)
-    has_disp = total > 0.0
     part = np.zeros((s.size, n_dof))
+    has_disp = total > 0.0
+    every = bool(has_disp.all())
     if n_dof:
-        peak = V[np.argmax(energy, axis=0), np.arange(s.size)]
-        if has_disp.all():  # the common case: the same numbers, fewer steps
+        dominant = energy.argmax(axis=0)
+        peak = V[dominant, np.arange(s.size)]
+        if every:  # the common case: the same numbers, fewer steps
             phase = peak / np.abs(peak)
-            norm = np.sqrt(total)
-            part[:] = (energy / total).T
+            phase *= np.sqrt(total)
+            np.divide(energy.T, total[:, None], out=part)
         else:
             phase = np.ones(s.size, dtype=np.complex128)
             phase[has_disp] = peak[has_disp] / np.abs(peak[has_disp])
-            norm = np.sqrt(np.where(has_disp, total, 1.0))
+            phase *= np.sqrt(np.where(has_disp, total, 1.0))
             part[has_disp] = (energy[:, has_disp] / total[has_disp]).T
-        V = V / (phase * norm)[None, :]
-
+        V /= phase
     label_map = {} if labels is None else labels
-    raw = ["state"] * s.size
-    if n_dof:
-        dominant = part.argmax(axis=1).tolist()
-        for j in np.flatnonzero(has_disp).tolist():
-            name = names[dominant[j]]
-            raw[j] = label_map.get(name, name)
-    # s, V and part are this function's own arrays: frozen without a copy
+    if not n_dof:
+        raw = ["state"] * s.size
+    else:
+        raw = [label_map.get(names[i], names[i]) for i in part.argmax(axis=1).tolist()]
+        if not every:
+            for j in np.flatnonzero(~has_disp).tolist():
+                raw[j] = "state"
+    # s, V, part and w are this function's own arrays: frozen without a copy
     return Modes(
         eigenvalues=_own(s),
         vectors=_own(V),
         participation=_own(part),
         dof_names=names,
-        weights=frozen(w),
+        weights=_own(w),
         labels=number_duplicates(raw),
         rotor_speed=None if rotor_speed is None else float(rotor_speed),
     )
@@ -496,6 +500,9 @@ def motion_shares(
         e[:, rates] *= size2[:, None]
     e = np.maximum(e, 0.0)
     total = e.sum(axis=1, keepdims=True)
+    if (total > 0.0).all():  # the common case: the same numbers, fewer steps
+        e /= total
+        return np.asarray(e, dtype=np.float64)
     return np.asarray(np.where(total > 0.0, e / np.where(total > 0.0, total, 1.0), 0.0))
 
 
@@ -568,6 +575,15 @@ def assign_motions(shares: ArrayLike, capacity: Sequence[int | None]) -> NDArray
             f"assign_motions: shares of shape {e.shape} against {len(cap)} capacities "
             f"{list(capacity)}"
         )
+    slots = _slots(tuple(cap))
+    if slots.size >= e.shape[0] > 0 and None not in capacity:
+        # every mode gets a slot (the bare blade): the assignment alone names them
+        rows, cols = linear_sum_assignment(
+            np.log(np.maximum(e[:, slots], _SMALLEST_SHARE)), maximize=True
+        )
+        out = np.empty(e.shape[0], dtype=np.intp)
+        out[rows] = slots[cols]
+        return out
     states = np.array([c is None for c in capacity], dtype=bool)
     left = np.argmax(e, axis=1) if e.shape[1] else np.zeros(e.shape[0], np.intp)
     if states.any() and not states.all():
@@ -579,7 +595,6 @@ def assign_motions(shares: ArrayLike, capacity: Sequence[int | None]) -> NDArray
         theirs = e[:, states].sum(axis=1) >= e[:, ~states].max(axis=1)
         left = np.where(theirs, own, other)
     out = np.asarray(left, dtype=np.intp)
-    slots = _slots(tuple(cap))
     if slots.size and e.shape[0]:
         score = np.log(np.maximum(e[:, slots], _SMALLEST_SHARE))
         rows, cols = linear_sum_assignment(score, maximize=True)

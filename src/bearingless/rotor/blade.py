@@ -25,7 +25,6 @@ properties"): about ``P`` in blade axes its inertia tensor is
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -36,6 +35,7 @@ from numpy.typing import NDArray
 
 from ..config import Config
 from ..frames import angular_velocity_matrix, cross, rot1, rotation_from_angles
+from ..jit import jit
 from ..linear import Modes, assign_motions, motion_shares, number_duplicates
 
 __all__ = [
@@ -460,57 +460,134 @@ def motion_energy(model: BladeModel, q: Array, blade_pitch: float | None = None)
     ``I_beta``). Unlike shares of the coordinates, these do not depend on where the
     coordinates are measured from: the torsion mode's flap content counts as flap
     only in so far as the blade flaps.
+
+    A compiled kernel (numba) evaluates these 3 x 3 and 6 x 6 products in loops: about
+    2 us against some forty numpy calls (50-60 us) for every named mode set; the numpy
+    products it replaced are the reference of its round-off in
+    ``tests/rotor/test_motion_energy.py``.
     """
-    zeta, beta, theta = (float(x) for x in np.asarray(q, dtype=np.float64)[ROTATION])
+    q_ = np.asarray(q, dtype=np.float64)
     zb, bb, tb = model.blade_angles
-    if blade_pitch is not None:
-        tb = blade_pitch
-    C = (
-        rotation_from_angles(zeta, beta, theta)
-        @ model.C_hub_root
-        @ rotation_from_angles(zb, bb, tb)
+    return _motion_energy(
+        float(q_[3]),
+        float(q_[4]),
+        float(q_[5]),
+        zb,
+        bb,
+        tb if blade_pitch is None else float(blade_pitch),
+        model.C_hub_root,
+        model.first_moment,
+        model.inertia,
+        model.mass,
     )
-    H = angular_velocity_matrix(zeta, beta, theta)  # omega per unit angle rate (blade_pose)
-    m = model.mass
-    rho = C @ model.first_moment / m
-    # (outer products written as broadcasts: np.outer's numbers, without its wrapping)
-    J_c = C @ model.inertia @ C.T - m * (float(rho @ rho) * _EYE3 - rho[:, None] * rho)
-    a1 = C[:, 0]
-    a2 = np.array([-a1[1], a1[0], 0.0]) / math.hypot(a1[0], a1[1])  # n3 x a1, normalized
-    A = np.empty((3, 3))  # rows a_1, a_2, a_3 = a_1 x a_2 (hub components)
-    A[0], A[1] = a1, a2
-    A[2] = (
-        a1[1] * a2[2] - a1[2] * a2[1],
-        a1[2] * a2[0] - a1[0] * a2[2],
-        a1[0] * a2[1] - a1[1] * a2[0],
-    )
+
+
+@jit
+def _rotation(zeta: float, beta: float, theta: float) -> Array:
+    """Return :func:`bearingless.frames.rotation_from_angles` of one pose (compiled)."""
+    cz, sz = math.cos(zeta), math.sin(zeta)
+    cb, sb = math.cos(beta), math.sin(beta)
+    ct, st = math.cos(theta), math.sin(theta)
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = cz * cb, -sz * ct - cz * sb * st, sz * st - cz * sb * ct
+    R[1, 0], R[1, 1], R[1, 2] = sz * cb, cz * ct - sz * sb * st, -cz * st - sz * sb * ct
+    R[2, 0], R[2, 1], R[2, 2] = sb, cb * st, cb * ct
+    return R
+
+
+@jit
+def _product(X: Array, Y: Array, transpose: bool) -> Array:
+    """Return ``X @ Y`` (``X @ Y.T`` with ``transpose``) of small real matrices (compiled)."""
+    n, k = X.shape
+    m = Y.shape[0] if transpose else Y.shape[1]
+    Z = np.zeros((n, m))
+    for i in range(n):
+        for j in range(m):
+            acc = 0.0
+            for r in range(k):
+                acc += X[i, r] * (Y[j, r] if transpose else Y[r, j])
+            Z[i, j] = acc
+    return Z
+
+
+@jit
+def _motion_energy(
+    zeta: float,
+    beta: float,
+    theta: float,
+    zeta_b: float,
+    beta_b: float,
+    theta_b: float,
+    C_hub_root: Array,
+    first_moment: Array,
+    inertia: Array,
+    m: float,
+) -> Array:
+    """Return :func:`motion_energy` from the pose angles and the mass properties (compiled).
+
+    The formulas of :func:`motion_energy`'s Notes with loops over the 3 x 3 and 3 x 6
+    matrices instead of some forty numpy calls on them (the products summed in
+    another order than BLAS's: the same numbers to round-off). Scalar loops only: numba
+    compiles array expressions and slice assignments many times slower.
+    """
+    C_hub_tip = _product(_rotation(zeta, beta, theta), C_hub_root, False)
+    C = _product(C_hub_tip, _rotation(zeta_b, beta_b, theta_b), False)
+    # omega per unit angle rate (frames.angular_velocity_matrix)
+    cz, sz = math.cos(zeta), math.sin(zeta)
+    cb, sb = math.cos(beta), math.sin(beta)
+    H = np.zeros((3, 3))
+    H[0, 1], H[0, 2] = sz, cz * cb
+    H[1, 1], H[1, 2] = -cz, sz * cb
+    H[2, 0], H[2, 2] = 1.0, sb
+    rho = np.zeros(3)
+    for i in range(3):
+        rho[i] = (
+            C[i, 0] * first_moment[0] + C[i, 1] * first_moment[1] + C[i, 2] * first_moment[2]
+        ) / m
+    rr = rho[0] * rho[0] + rho[1] * rho[1] + rho[2] * rho[2]
+    J_c = _product(_product(C, inertia, False), C, True)
+    for i in range(3):
+        for j in range(3):
+            J_c[i, j] -= m * ((rr if i == j else 0.0) - rho[i] * rho[j])
+    # rows a_1 (span), a_2 = n_3 x a_1 / |n_3 x a_1|, a_3 = a_1 x a_2 (hub components)
+    A = np.zeros((3, 3))
+    h = math.hypot(C[0, 0], C[1, 0])
+    A[0, 0], A[0, 1], A[0, 2] = C[0, 0], C[1, 0], C[2, 0]
+    A[1, 0], A[1, 1], A[1, 2] = -C[1, 0] / h, C[0, 0] / h, 0.0
+    A[2, 0] = A[0, 1] * A[1, 2] - A[0, 2] * A[1, 1]
+    A[2, 1] = A[0, 2] * A[1, 0] - A[0, 0] * A[1, 2]
+    A[2, 2] = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
     # per unit rate of each coordinate: omega = (0 | H), v_c = v_P + omega x rho = (I | -[rho]x H)
-    W = np.zeros((3, 6))
-    W[:, ROTATION] = H
-    rho_x = np.array([[0.0, -rho[2], rho[1]], [rho[2], 0.0, -rho[0]], [-rho[1], rho[0], 0.0]])
+    rho_x = np.zeros((3, 3))
+    rho_x[0, 1], rho_x[0, 2] = -rho[2], rho[1]
+    rho_x[1, 0], rho_x[1, 2] = rho[2], -rho[0]
+    rho_x[2, 0], rho_x[2, 1] = -rho[1], rho[0]
+    rho_x_H = _product(rho_x, H, False)
     V = np.zeros((3, 6))
-    V[:, TRANSLATION] = _EYE3
-    V[:, ROTATION] = -rho_x @ H
-    Va, Wa = A @ V, A @ W
-    JWa = (A @ J_c @ A.T) @ Wa
-
-    def rot(i: int) -> Array:
-        term = Wa[i][:, None] * JWa[i]
-        return np.asarray(0.5 * (term + term.T))
-
-    def trans(i: int) -> Array:
-        return np.asarray(m * (Va[i][:, None] * Va[i]))
-
-    E = np.empty((4, 6, 6))  # the motions of MOTIONS
-    E[0] = trans(1) + rot(2)
-    E[1] = trans(2) + rot(1)
-    E[2] = rot(0)
-    E[3] = trans(0)
+    W = np.zeros((3, 6))
+    for i in range(3):
+        V[i, i] = 1.0
+        for j in range(3):
+            V[i, 3 + j] = -rho_x_H[i, j]
+            W[i, 3 + j] = H[i, j]
+    Va, Wa = _product(A, V, False), _product(A, W, False)
+    J_a = _product(_product(A, J_c, False), A, True)  # J_c on the span axes
+    JWa = _product(J_a, Wa, False)
+    E = np.zeros((4, 6, 6))  # the motions of MOTIONS
+    for a in range(6):
+        for b in range(6):
+            # translation of the center of mass along a_i, rotation about a_i (symmetrized)
+            t0 = m * (Va[0, a] * Va[0, b])
+            t1 = m * (Va[1, a] * Va[1, b])
+            t2 = m * (Va[2, a] * Va[2, b])
+            r0 = 0.5 * (Wa[0, a] * JWa[0, b] + Wa[0, b] * JWa[0, a])
+            r1 = 0.5 * (Wa[1, a] * JWa[1, b] + Wa[1, b] * JWa[1, a])
+            r2 = 0.5 * (Wa[2, a] * JWa[2, b] + Wa[2, b] * JWa[2, a])
+            E[0, a, b] = t1 + r2
+            E[1, a, b] = t2 + r1
+            E[2, a, b] = r0
+            E[3, a, b] = t0
     return E
-
-
-_EYE3 = np.eye(3)
-_EYE3.setflags(write=False)
 
 
 def name_blade_modes(modes: Modes, energy: Array, inflow: tuple[str, float] | None = None) -> Modes:
@@ -543,7 +620,7 @@ def name_blade_modes(modes: Modes, energy: Array, inflow: tuple[str, float] | No
     """
     n = len(modes.dof_names)
     names = list(MOTIONS)
-    capacity: list[int | None] = [len(MOTION_MODES[m]) for m in MOTIONS]
+    capacity: list[int | None] = list(_CAPACITY)
     if inflow is None and n == energy.shape[-1]:
         E = energy
     else:
@@ -553,17 +630,33 @@ def name_blade_modes(modes: Modes, energy: Array, inflow: tuple[str, float] | No
         E[-1, 6, 6] = inflow[1]
         names.append(inflow[0])
         capacity.append(None)
-    states = [inflow is not None and name == inflow[0] for name in names]
+    states = None if inflow is None else [name == inflow[0] for name in names]
     shares = motion_shares(modes.vectors, E, modes.eigenvalues, states)
     which = assign_motions(shares, capacity).tolist()
+    members: list[list[int]] = [[] for _ in names]
+    for j, f in enumerate(which):
+        members[f].append(j)
     raw = [""] * len(modes)
     size = np.abs(modes.eigenvalues).tolist()
-    for f, motion in enumerate(names):
-        members = sorted((j for j, g in enumerate(which) if g == f), key=lambda j: (size[j], j))
+    for motion, group in zip(names, members, strict=True):
+        if len(group) > 1:
+            group.sort(key=lambda j: (size[j], j))
         given = MOTION_MODES.get(motion, (motion,))
-        for j, name in zip(members, motion_names(given, len(members), 1), strict=True):
+        for j, name in zip(group, motion_names(given, len(group), 1), strict=True):
             raw[j] = name
     shares.setflags(write=False)  # motion_shares' own array
-    return dataclasses.replace(
-        modes, labels=number_duplicates(raw), motion_names=tuple(names), motion=shares
+    return Modes(
+        eigenvalues=modes.eigenvalues,
+        vectors=modes.vectors,
+        participation=modes.participation,
+        dof_names=modes.dof_names,
+        weights=modes.weights,
+        labels=number_duplicates(raw),
+        rotor_speed=modes.rotor_speed,
+        motion_names=tuple(names),
+        motion=shares,
     )
+
+
+#: The number of modes of each motion of :data:`MOTIONS` (:data:`MOTION_MODES`).
+_CAPACITY: tuple[int, ...] = tuple(len(MOTION_MODES[m]) for m in MOTIONS)
