@@ -15,7 +15,9 @@ from bearingless.linear import (
     assign_motions,
     first_order_form,
     first_order_modes,
+    modes_from_eigenvectors,
     motion_shares,
+    number_duplicates,
     second_order_modes,
     state_matrix,
 )
@@ -365,3 +367,55 @@ def test_motion_shares_weigh_rates_by_the_eigenvalue_and_states_by_themselves() 
     assert_allclose(scaled, [[0.8, 0.2]], rtol=1e-15)
     with pytest.raises(BearinglessError, match="eigenvalues"):
         motion_shares(v, E, None, [False, True])
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_normalization_is_the_numpy_formulas(seed: int) -> None:
+    """The compiled normalization equals the numpy formulas of Modes' Notes.
+
+    Oracle: ``p_ij = w_i |v_ij|^2 / sum_k w_k |v_kj|^2`` and ``v_j / (phase sqrt(sum))``
+    written with numpy, on random complex vectors with one mode without displacements.
+    The same operations in another order: a few roundings, bounded by 1e-14 (measured
+    a few 1e-16); the labels (the dominant coordinate) identical.
+    """
+    rng = np.random.default_rng(seed)
+    n_dof, n_modes = 5, 7
+    s = rng.normal(size=n_modes) + 1j * rng.uniform(0.1, 5.0, size=n_modes)
+    V = rng.normal(size=(n_dof, n_modes)) + 1j * rng.normal(size=(n_dof, n_modes))
+    V[:, 3] = 0.0
+    w = rng.uniform(0.5, 2.0, size=n_dof)
+    names = [f"q{i}" for i in range(n_dof)]
+    modes = modes_from_eigenvectors(s, V, dof_names=names, weights=w)
+    order = np.lexsort((-s.real, s.imag))
+    Vs = V[:, order]
+    energy = w[:, None] * np.abs(Vs) ** 2
+    total = energy.sum(axis=0)
+    assert_allclose(modes.eigenvalues, s[order], rtol=0, atol=0)
+    dominant = energy.argmax(axis=0).tolist()
+    raw = [names[i] if t > 0.0 else "state" for i, t in zip(dominant, total, strict=True)]
+    assert modes.labels == number_duplicates(raw)
+    for j in range(n_modes):
+        if total[j] == 0.0:
+            assert_allclose(modes.participation[j], 0.0, atol=0)
+            assert_allclose(modes.vectors[:, j], 0.0, atol=0)
+            continue
+        peak = Vs[np.argmax(energy[:, j]), j]
+        ref = Vs[:, j] / (peak / abs(peak) * np.sqrt(total[j]))
+        assert_allclose(modes.vectors[:, j], ref, rtol=0, atol=1e-14 * np.abs(ref).max())
+        assert_allclose(modes.participation[j], energy[:, j] / total[j], rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_motion_shares_are_the_numpy_quadratic_forms(seed: int) -> None:
+    """The compiled quadratic forms equal numpy's ``Re(conj(v) . E_f v)``.
+
+    Oracle: the einsum of the batched products; random symmetric E_f and complex v;
+    sums of 36 products in another order, bounded by 1e-14 of the largest share.
+    """
+    rng = np.random.default_rng(seed)
+    V = rng.normal(size=(6, 6)) + 1j * rng.normal(size=(6, 6))
+    a = rng.normal(size=(4, 6, 6))
+    E = a @ np.swapaxes(a, 1, 2)
+    e = np.einsum("dj,fdj->jf", V.conj(), E @ V).real
+    ref = np.maximum(e, 0.0) / np.maximum(e, 0.0).sum(axis=1, keepdims=True)
+    assert_allclose(motion_shares(V, E), ref, rtol=0, atol=1e-14)
