@@ -231,10 +231,13 @@ def second_order_modes(
     n = M_.shape[0]
     A = _state_matrix(M_, _square("C", C, n), _square("K", K, n))  # checks that M is nonsingular
     w = np.diag(M_).copy() if weights is None else weights
-    if not np.isfinite(A).all():  # as first_order_modes checks its A
-        raise BearinglessError("A: has non-finite entries")
-    s, V = np.linalg.eig(A)
-    keep = np.flatnonzero(s.imag >= 0.0)
+    try:
+        s, V = np.linalg.eig(A)  # (which checks that A is finite)
+    except np.linalg.LinAlgError:
+        if not np.isfinite(A).all():  # as first_order_modes checks its A
+            raise BearinglessError("A: has non-finite entries") from None
+        raise
+    keep = s.imag >= 0.0
     return modes_from_eigenvectors(
         s[keep],
         V[:n, keep],  # the displacements are the first n states

@@ -503,7 +503,8 @@ def motion_shares(
         raise BearinglessError(
             f"motion_shares: energy of shape {E.shape} does not match vectors {V.shape}"
         )
-    e = _energies(np.ascontiguousarray(V), np.ascontiguousarray(E))
+    size2 = _NO_SCALING
+    rates = _NO_FLAGS
     if states is not None and any(states):
         if eigenvalues is None or len(states) != E.shape[0]:
             raise BearinglessError(
@@ -512,33 +513,44 @@ def motion_shares(
         size2 = np.abs(np.asarray(eigenvalues, dtype=np.complex128).ravel()) ** 2
         size2 = np.where(size2 > 0.0, size2, 1.0)
         rates = ~np.asarray(states, dtype=bool)
-        e[:, rates] *= size2[:, None]
-    e = np.maximum(e, 0.0)
-    total = e.sum(axis=1, keepdims=True)
-    if (total > 0.0).all():  # the common case: the same numbers, fewer steps
-        e /= total
-        return np.asarray(e, dtype=np.float64)
-    return np.asarray(np.where(total > 0.0, e / np.where(total > 0.0, total, 1.0), 0.0))
+    return _shares(np.ascontiguousarray(V), np.ascontiguousarray(E), size2, rates)
+
+
+_NO_SCALING = np.zeros(0)
+_NO_FLAGS = np.zeros(0, dtype=np.bool_)
 
 
 @jit
-def _energies(V: ComplexArray, E: FloatArray) -> FloatArray:
-    r"""Return :math:`\mathrm{Re}(\bar v_j \cdot E_f v_j)`, shape ``(n_modes, n_motions)``.
+def _shares(
+    V: ComplexArray, E: FloatArray, size2: FloatArray, rates: NDArray[np.bool_]
+) -> FloatArray:
+    r"""Return :func:`motion_shares` from ``|s_j|^2`` and the rate flags (none: no scaling).
 
-    Compiled: loops instead of a batched complex matrix product and an ``einsum`` (numba; the
-    products summed in their own order: the same numbers to round-off).
+    Compiled: loops for :math:`k_{jf} = \mathrm{Re}(\bar v_j \cdot E_f v_j)` instead of a
+    batched complex matrix product and an ``einsum``, and the clipping and normalization
+    of the Notes of :func:`motion_shares` (numba; the products summed in their own order:
+    the same numbers to round-off).
     """
     n_dof, n_modes = V.shape
-    e = np.zeros((n_modes, E.shape[0]))
+    n_motions = E.shape[0]
+    e = np.zeros((n_modes, n_motions))
     for j in range(n_modes):
-        for f in range(E.shape[0]):
+        total = 0.0
+        for f in range(n_motions):
             acc = 0.0
             for d in range(n_dof):
                 Ev = 0j
                 for k in range(n_dof):
                     Ev += E[f, d, k] * V[k, j]
                 acc += (V[d, j].conjugate() * Ev).real
+            if size2.size and rates[f]:
+                acc *= size2[j]
+            if acc < 0.0:  # (a NaN stays NaN, as numpy.maximum keeps it)
+                acc = 0.0
             e[j, f] = acc
+            total += acc
+        for f in range(n_motions):
+            e[j, f] = e[j, f] / total if total > 0.0 else 0.0
     return e
 
 

@@ -642,7 +642,9 @@ def name_blade_modes(modes: Modes, energy: Array, inflow: tuple[str, float] | No
         if len(group) > 1:
             group.sort(key=lambda j: (size[j], j))
         given = MOTION_MODES.get(motion, (motion,))
-        for j, name in zip(group, motion_names(given, len(group), 1), strict=True):
+        if len(group) > len(given):  # the second roots of overdamped pairs
+            given = tuple(motion_names(given, len(group), 1))
+        for j, name in zip(group, given, strict=False):  # (given[: len(group)])
             raw[j] = name
     shares.setflags(write=False)  # motion_shares' own array
     return Modes(
