@@ -419,3 +419,27 @@ def test_motion_shares_are_the_numpy_quadratic_forms(seed: int) -> None:
     e = np.einsum("dj,fdj->jf", V.conj(), E @ V).real
     ref = np.maximum(e, 0.0) / np.maximum(e, 0.0).sum(axis=1, keepdims=True)
     assert_allclose(motion_shares(V, E), ref, rtol=0, atol=1e-14)
+
+
+def test_the_order_is_numpys_lexsort_with_ties_and_nan() -> None:
+    """Modes come in the order of ``numpy.lexsort((-s.real, s.imag))`` (stable).
+
+    Oracle: numpy's sort, on eigenvalues drawn from a few values (ties in omega and
+    sigma, signed zeros, NaN, negative Im(s) folded onto the conjugate): identical order.
+    """
+    rng = np.random.default_rng(5)
+    for trial in range(300):
+        n = int(rng.integers(1, 9))
+        re = rng.choice([-1.0, 0.0, -0.0, 1.0, 2.0, np.nan], size=n)
+        im = rng.choice([0.0, 1.0, -1.0, 3.0, np.nan], size=n) if trial % 2 else rng.normal(size=n)
+        s = re + 1j * im
+        V = rng.normal(size=(3, n)) + 1j * rng.normal(size=(3, n))
+        modes = modes_from_eigenvectors(s, V, dof_names=["a", "b", "c"], weights=[1.0, 2.0, 3.0])
+        folded = np.where(s.imag < 0.0, s.conj(), s)
+        order = np.lexsort((-folded.real, folded.imag))
+        assert np.array_equal(modes.eigenvalues, folded[order], equal_nan=True), s
+        flip = (s.imag < 0.0)[order]
+        raw = np.where(flip[None, :], V[:, order].conj(), V[:, order])
+        # the vectors are those columns, rescaled by a complex number each
+        ratio = modes.vectors / raw
+        assert_allclose(ratio, np.broadcast_to(ratio[:1], ratio.shape), rtol=1e-13)

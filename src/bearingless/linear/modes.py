@@ -352,17 +352,10 @@ def modes_from_eigenvectors(
     if rotor_speed is not None and not rotor_speed > 0.0:
         raise BearinglessError(f"rotor_speed = {rotor_speed} rad/s: must be > 0")
 
-    if (s.imag < 0.0).any():  # (an eigen-solution's representatives have none)
-        flip = s.imag < 0.0
-        s = np.where(flip, s.conj(), s)
-        V = np.where(flip[None, :], V.conj(), V)
-    order = np.lexsort((-s.real, s.imag))
-    s = s[order]
-    V = np.ascontiguousarray(V[:, order])  # (one layout for the compiled _normalize)
-
-    # Normalize to unit weighted norm; the largest weighted entry real and positive.
-    part = np.zeros((s.size, n_dof))
-    dominant = _normalize(V, w, part)
+    # Sorted by omega, then sigma; normalized to unit weighted norm, the largest weighted
+    # entry real and positive (a negative Im(s), which an eigen-solution's representatives
+    # do not have, folded onto its conjugate).
+    s, V, part, dominant = _sorted_normalized(s, np.ascontiguousarray(V), w)
     label_map = {} if labels is None else labels
     raw = ["state" if i < 0 else label_map.get(names[i], names[i]) for i in dominant.tolist()]
     # s, V, part and w are this function's own arrays: frozen without a copy
@@ -378,40 +371,77 @@ def modes_from_eigenvectors(
 
 
 @jit
-def _normalize(V: ComplexArray, w: FloatArray, part: FloatArray) -> NDArray[np.intp]:
-    """Normalize the columns of ``V`` in place; fill ``part``; return the dominant coordinates.
+def _before(x: float, y: float) -> bool:
+    """Return ``x < y`` in numpy's sort order (NaN after every number)."""
+    return x < y or (y != y and x == x)
 
-    The column ``v_j`` becomes ``v_j / (phase_j sqrt(sum_i w_i |v_ij|^2))``, ``phase_j`` the
-    unit phase of its largest weighted entry, and ``part[j, i] = w_i |v_ij|^2 / sum_k w_k
-    |v_kj|^2`` (:class:`Modes`, Notes); the coordinate of the largest share of each mode,
-    or -1 for a mode without displacements (left as it is, shares zero). Compiled
-    (numba): the twenty numpy calls it replaces cost ten times more on these small
-    arrays; the same operations, so the same numbers to round-off.
+
+@jit
+def _sorted_normalized(
+    s: ComplexArray, V: ComplexArray, w: FloatArray
+) -> tuple[ComplexArray, ComplexArray, FloatArray, NDArray[np.intp]]:
+    """Return the modes sorted and normalized: ``s, V, part`` and the dominant coordinates.
+
+    The order of ``numpy.lexsort((-s.real, s.imag))`` (stable; by ``omega``, then
+    ``sigma``), after folding a negative ``Im(s)`` onto its conjugate (and conjugating its
+    vector). The column ``v_j`` becomes ``v_j / (phase_j sqrt(sum_i w_i |v_ij|^2))``,
+    ``phase_j`` the unit phase of its largest weighted entry, and ``part[j, i] = w_i
+    |v_ij|^2 / sum_k w_k |v_kj|^2`` (:class:`Modes`, Notes); the dominant coordinate is
+    that of the largest share, -1 for a mode without displacements (vector as given,
+    shares zero). Compiled (numba): the twenty-five numpy calls it replaces cost ten times
+    more on these small arrays; the same operations, so the same numbers to round-off.
     """
     n_dof, n_modes = V.shape
+    folded = s.copy()
+    for j in range(n_modes):
+        if folded[j].imag < 0.0:
+            folded[j] = folded[j].conjugate()
+    order = np.arange(n_modes)
+    for i in range(1, n_modes):  # insertion sort: stable, as lexsort
+        k = order[i]
+        j = i
+        while j > 0:
+            o = order[j - 1]
+            im_k, im_o = folded[k].imag, folded[o].imag
+            if _before(im_k, im_o) or (
+                not _before(im_o, im_k) and _before(-folded[k].real, -folded[o].real)
+            ):
+                order[j] = o
+                j -= 1
+            else:
+                break
+        order[j] = k
+    s_out = np.empty(n_modes, dtype=np.complex128)
+    V_out = np.empty((n_dof, n_modes), dtype=np.complex128)
+    part = np.zeros((n_modes, n_dof))
     dominant = np.full(n_modes, -1, dtype=np.intp)
     energy = np.empty(n_dof)
     for j in range(n_modes):
+        src = order[j]
+        s_out[j] = folded[src]
+        flip = s[src].imag < 0.0
         total = 0.0
         peak = 0
         for i in range(n_dof):
-            a = abs(V[i, j])
+            v = V[i, src].conjugate() if flip else V[i, src]
+            V_out[i, j] = v
+            a = abs(v)
             energy[i] = w[i] * (a * a)
             total += energy[i]
             if energy[i] > energy[peak]:
                 peak = i
         if not total > 0.0:
             continue
-        scale = V[peak, j] / abs(V[peak, j])
+        scale = V_out[peak, j] / abs(V_out[peak, j])
         scale *= math.sqrt(total)
         best = 0
         for i in range(n_dof):
             part[j, i] = energy[i] / total
             if part[j, i] > part[j, best]:
                 best = i
-            V[i, j] /= scale
+            V_out[i, j] /= scale
         dominant[j] = best
-    return dominant
+    return s_out, V_out, part, dominant
 
 
 def _own(a: NDArray[Any]) -> NDArray[Any]:
