@@ -13,6 +13,12 @@ Sign convention ([H79], "Numerical Results and Discussion"): an eigenvalue is
 
 The same records serve the Floquet analysis (:mod:`bearingless.linear.floquet`), which
 builds them with :func:`modes_from_eigenvectors`.
+
+Two small compiled kernels (numba, :mod:`bearingless.jit`) do the arithmetic of a mode
+set, where numpy's per-call overhead on 6 x 6 arrays was most of the cost: the order,
+normalization and participation of :func:`modes_from_eigenvectors`
+(``_sorted_normalized``) and the quadratic forms of :func:`motion_shares` (``_shares``).
+Their numpy formulas are the test oracles (``tests/linear/test_modes.py``).
 """
 
 from __future__ import annotations
