@@ -13,11 +13,18 @@ Sign convention ([H79], "Numerical Results and Discussion"): an eigenvalue is
 
 The same records serve the Floquet analysis (:mod:`bearingless.linear.floquet`), which
 builds them with :func:`modes_from_eigenvectors`.
+
+Two small compiled kernels (numba, :mod:`bearingless.jit`) do the arithmetic of a mode
+set, where numpy's per-call overhead on 6 x 6 arrays was most of the cost: the order,
+normalization and participation of :func:`modes_from_eigenvectors`
+(``_sorted_normalized``) and the quadratic forms of :func:`motion_shares` (``_shares``).
+Their numpy formulas are the test oracles (``tests/linear/test_modes.py``).
 """
 
 from __future__ import annotations
 
 import functools
+import math
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -29,6 +36,7 @@ from scipy.optimize import linear_sum_assignment
 
 from ..arrays import frozen
 from ..errors import BearinglessError
+from ..jit import jit
 
 __all__ = [
     "Mode",
@@ -339,7 +347,7 @@ def modes_from_eigenvectors(
     if len(set(names)) < n_dof:
         dup = [k for k, c in Counter(names).items() if c > 1]
         raise BearinglessError(f"dof_names: duplicate names {dup}")
-    w = np.asarray(weights, dtype=np.float64).ravel()
+    w = np.array(weights, dtype=np.float64).ravel()  # a copy: the result keeps it
     if w.shape != (n_dof,):
         raise BearinglessError(f"weights: shape {w.shape}, expected ({n_dof},)")
     if not (w > 0.0).all():
@@ -350,49 +358,96 @@ def modes_from_eigenvectors(
     if rotor_speed is not None and not rotor_speed > 0.0:
         raise BearinglessError(f"rotor_speed = {rotor_speed} rad/s: must be > 0")
 
-    flip = s.imag < 0.0
-    if flip.any():  # (an eigen-solution's representatives have none)
-        s = np.where(flip, s.conj(), s)
-        V = np.where(flip[None, :], V.conj(), V)
-    order = np.lexsort((-s.real, s.imag))
-    s = s[order]
-    V = V[:, order]
-
-    # Normalize to unit weighted norm; the largest weighted entry real and positive.
-    energy = w[:, None] * np.abs(V) ** 2
-    total = energy.sum(axis=0)
-    has_disp = total > 0.0
-    part = np.zeros((s.size, n_dof))
-    if n_dof:
-        peak = V[np.argmax(energy, axis=0), np.arange(s.size)]
-        if has_disp.all():  # the common case: the same numbers, fewer steps
-            phase = peak / np.abs(peak)
-            norm = np.sqrt(total)
-            part[:] = (energy / total).T
-        else:
-            phase = np.ones(s.size, dtype=np.complex128)
-            phase[has_disp] = peak[has_disp] / np.abs(peak[has_disp])
-            norm = np.sqrt(np.where(has_disp, total, 1.0))
-            part[has_disp] = (energy[:, has_disp] / total[has_disp]).T
-        V = V / (phase * norm)[None, :]
-
+    # Sorted by omega, then sigma; normalized to unit weighted norm, the largest weighted
+    # entry real and positive (a negative Im(s), which an eigen-solution's representatives
+    # do not have, folded onto its conjugate).
+    s, V, part, dominant = _sorted_normalized(s, np.ascontiguousarray(V), w)
     label_map = {} if labels is None else labels
-    raw = ["state"] * s.size
-    if n_dof:
-        dominant = part.argmax(axis=1).tolist()
-        for j in np.flatnonzero(has_disp).tolist():
-            name = names[dominant[j]]
-            raw[j] = label_map.get(name, name)
-    # s, V and part are this function's own arrays: frozen without a copy
+    raw = ["state" if i < 0 else label_map.get(names[i], names[i]) for i in dominant.tolist()]
+    # s, V, part and w are this function's own arrays: frozen without a copy
     return Modes(
         eigenvalues=_own(s),
         vectors=_own(V),
         participation=_own(part),
         dof_names=names,
-        weights=frozen(w),
+        weights=_own(w),
         labels=number_duplicates(raw),
         rotor_speed=None if rotor_speed is None else float(rotor_speed),
     )
+
+
+@jit
+def _before(x: float, y: float) -> bool:
+    """Return ``x < y`` in numpy's sort order (NaN after every number)."""
+    return x < y or (y != y and x == x)
+
+
+@jit
+def _sorted_normalized(
+    s: ComplexArray, V: ComplexArray, w: FloatArray
+) -> tuple[ComplexArray, ComplexArray, FloatArray, NDArray[np.intp]]:
+    """Return the modes sorted and normalized: ``s, V, part`` and the dominant coordinates.
+
+    The order of ``numpy.lexsort((-s.real, s.imag))`` (stable; by ``omega``, then
+    ``sigma``), after folding a negative ``Im(s)`` onto its conjugate (and conjugating its
+    vector). The column ``v_j`` becomes ``v_j / (phase_j sqrt(sum_i w_i |v_ij|^2))``,
+    ``phase_j`` the unit phase of its largest weighted entry, and ``part[j, i] = w_i
+    |v_ij|^2 / sum_k w_k |v_kj|^2`` (:class:`Modes`, Notes); the dominant coordinate is
+    that of the largest share, -1 for a mode without displacements (vector as given,
+    shares zero). Compiled (numba): the twenty-five numpy calls it replaces cost ten times
+    more on these small arrays; the same operations, so the same numbers to round-off.
+    """
+    n_dof, n_modes = V.shape
+    folded = s.copy()
+    for j in range(n_modes):
+        if folded[j].imag < 0.0:
+            folded[j] = folded[j].conjugate()
+    order = np.arange(n_modes)
+    for i in range(1, n_modes):  # insertion sort: stable, as lexsort
+        k = order[i]
+        j = i
+        while j > 0:
+            o = order[j - 1]
+            im_k, im_o = folded[k].imag, folded[o].imag
+            if _before(im_k, im_o) or (
+                not _before(im_o, im_k) and _before(-folded[k].real, -folded[o].real)
+            ):
+                order[j] = o
+                j -= 1
+            else:
+                break
+        order[j] = k
+    s_out = np.empty(n_modes, dtype=np.complex128)
+    V_out = np.empty((n_dof, n_modes), dtype=np.complex128)
+    part = np.zeros((n_modes, n_dof))
+    dominant = np.full(n_modes, -1, dtype=np.intp)
+    energy = np.empty(n_dof)
+    for j in range(n_modes):
+        src = order[j]
+        s_out[j] = folded[src]
+        flip = s[src].imag < 0.0
+        total = 0.0
+        peak = 0
+        for i in range(n_dof):
+            v = V[i, src].conjugate() if flip else V[i, src]
+            V_out[i, j] = v
+            a = abs(v)
+            energy[i] = w[i] * (a * a)
+            total += energy[i]
+            if energy[i] > energy[peak]:
+                peak = i
+        if not total > 0.0:
+            continue
+        scale = V_out[peak, j] / abs(V_out[peak, j])
+        scale *= math.sqrt(total)
+        best = 0
+        for i in range(n_dof):
+            part[j, i] = energy[i] / total
+            if part[j, i] > part[j, best]:
+                best = i
+            V_out[i, j] /= scale
+        dominant[j] = best
+    return s_out, V_out, part, dominant
 
 
 def _own(a: NDArray[Any]) -> NDArray[Any]:
@@ -484,7 +539,8 @@ def motion_shares(
         raise BearinglessError(
             f"motion_shares: energy of shape {E.shape} does not match vectors {V.shape}"
         )
-    e = np.einsum("dj,fdj->jf", V.conj(), E @ V).real  # E_f v_j by matrix products first
+    size2 = _NO_SCALING
+    rates = _NO_FLAGS
     if states is not None and any(states):
         if eigenvalues is None or len(states) != E.shape[0]:
             raise BearinglessError(
@@ -493,10 +549,45 @@ def motion_shares(
         size2 = np.abs(np.asarray(eigenvalues, dtype=np.complex128).ravel()) ** 2
         size2 = np.where(size2 > 0.0, size2, 1.0)
         rates = ~np.asarray(states, dtype=bool)
-        e[:, rates] *= size2[:, None]
-    e = np.maximum(e, 0.0)
-    total = e.sum(axis=1, keepdims=True)
-    return np.asarray(np.where(total > 0.0, e / np.where(total > 0.0, total, 1.0), 0.0))
+    return _shares(np.ascontiguousarray(V), np.ascontiguousarray(E), size2, rates)
+
+
+_NO_SCALING = np.zeros(0)
+_NO_FLAGS = np.zeros(0, dtype=np.bool_)
+
+
+@jit
+def _shares(
+    V: ComplexArray, E: FloatArray, size2: FloatArray, rates: NDArray[np.bool_]
+) -> FloatArray:
+    r"""Return :func:`motion_shares` from ``|s_j|^2`` and the rate flags (none: no scaling).
+
+    Compiled: loops for :math:`k_{jf} = \mathrm{Re}(\bar v_j \cdot E_f v_j)` instead of a
+    batched complex matrix product and an ``einsum``, and the clipping and normalization
+    of the Notes of :func:`motion_shares` (numba; the products summed in their own order:
+    the same numbers to round-off).
+    """
+    n_dof, n_modes = V.shape
+    n_motions = E.shape[0]
+    e = np.zeros((n_modes, n_motions))
+    for j in range(n_modes):
+        total = 0.0
+        for f in range(n_motions):
+            acc = 0.0
+            for d in range(n_dof):
+                Ev = 0j
+                for k in range(n_dof):
+                    Ev += E[f, d, k] * V[k, j]
+                acc += (V[d, j].conjugate() * Ev).real
+            if size2.size and rates[f]:
+                acc *= size2[j]
+            if acc < 0.0:  # (a NaN stays NaN, as numpy.maximum keeps it)
+                acc = 0.0
+            e[j, f] = acc
+            total += acc
+        for f in range(n_motions):
+            e[j, f] = e[j, f] / total if total > 0.0 else 0.0
+    return e
 
 
 #: Shares below this count as this in the product of :func:`assign_motions` (a share of
@@ -568,6 +659,15 @@ def assign_motions(shares: ArrayLike, capacity: Sequence[int | None]) -> NDArray
             f"assign_motions: shares of shape {e.shape} against {len(cap)} capacities "
             f"{list(capacity)}"
         )
+    slots = _slots(tuple(cap))
+    if slots.size >= e.shape[0] > 0 and None not in capacity:
+        # every mode gets a slot (the bare blade): the assignment alone names them
+        rows, cols = linear_sum_assignment(
+            np.log(np.maximum(e[:, slots], _SMALLEST_SHARE)), maximize=True
+        )
+        out = np.empty(e.shape[0], dtype=np.intp)
+        out[rows] = slots[cols]
+        return out
     states = np.array([c is None for c in capacity], dtype=bool)
     left = np.argmax(e, axis=1) if e.shape[1] else np.zeros(e.shape[0], np.intp)
     if states.any() and not states.all():
@@ -579,7 +679,6 @@ def assign_motions(shares: ArrayLike, capacity: Sequence[int | None]) -> NDArray
         theirs = e[:, states].sum(axis=1) >= e[:, ~states].max(axis=1)
         left = np.where(theirs, own, other)
     out = np.asarray(left, dtype=np.intp)
-    slots = _slots(tuple(cap))
     if slots.size and e.shape[0]:
         score = np.log(np.maximum(e[:, slots], _SMALLEST_SHARE))
         rows, cols = linear_sum_assignment(score, maximize=True)
