@@ -388,13 +388,20 @@ def scaled_pose(base: FlexbeamSolution, rel: float) -> tuple[np.ndarray, np.ndar
 def count_integrations(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     """Count the integrations from here on: [with sensitivities, of the state only]."""
     count = [0, 0]
-    integrate = kernel.integrate_segments
+    integrate, warm = kernel.integrate_segments, kernel.warm_pose
 
     def counted(*args: object) -> None:
         count[0 if args[9] or args[10] else 1] += 1  # moment_dirs, force_dirs
         integrate(*args)  # type: ignore[arg-type]
 
+    def counted_warm(*args: object) -> tuple[int, int, float, float, int, int]:
+        found = warm(*args)  # type: ignore[arg-type]
+        count[0] += found[4]  # the compiled warm solve counts its own integrations
+        count[1] += found[5]
+        return found
+
     monkeypatch.setattr(kernel, "integrate_segments", counted)
+    monkeypatch.setattr(kernel, "warm_pose", counted_warm)
     return count
 
 

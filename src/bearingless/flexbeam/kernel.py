@@ -52,7 +52,11 @@ from numpy.typing import NDArray
 from ..jit import jit
 
 __all__ = [
+    "CONVERGED",
+    "DIVERGED",
     "LOADS",
+    "MAX_ITER",
+    "NOT_WARM",
     "N_DIR",
     "N_STATE",
     "POSE",
@@ -68,6 +72,7 @@ __all__ = [
     "stage_compliances",
     "stiffness_rows",
     "tip_residual",
+    "warm_pose",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -354,6 +359,78 @@ def stage_compliances(
 
 
 @jit
+def _rhs_state(
+    y: FloatArray, F: FloatArray, iEA: float, iGJ: float, iEIf: float, iEIl: float, f: FloatArray
+) -> None:
+    """Evaluate ``f = y'`` alone: the first part of :func:`_rhs`, the same operations."""
+    c00, c01, c02 = y[3], y[4], y[5]
+    c10, c11, c12 = y[6], y[7], y[8]
+    c20, c21, c22 = y[9], y[10], y[11]
+    m0, m1, m2 = y[12], y[13], y[14]
+    F0, F1, F2 = F[0], F[1], F[2]
+    k0 = (c00 * m0 + c10 * m1 + c20 * m2) * iGJ
+    k1 = (c01 * m0 + c11 * m1 + c21 * m2) * iEIf
+    k2 = (c02 * m0 + c12 * m1 + c22 * m2) * iEIl
+    ext = 1.0 + (F0 * c00 + F1 * c10 + F2 * c20) * iEA
+    t0, t1, t2 = c00 * ext, c10 * ext, c20 * ext
+    f[0], f[1], f[2] = t0, t1, t2
+    f[3] = c01 * k2 - c02 * k1
+    f[4] = -c00 * k2 + c02 * k0
+    f[5] = c00 * k1 - c01 * k0
+    f[6] = c11 * k2 - c12 * k1
+    f[7] = -c10 * k2 + c12 * k0
+    f[8] = c10 * k1 - c11 * k0
+    f[9] = c21 * k2 - c22 * k1
+    f[10] = -c20 * k2 + c22 * k0
+    f[11] = c20 * k1 - c21 * k0
+    f[12] = F1 * t2 - F2 * t1
+    f[13] = F2 * t0 - F0 * t2
+    f[14] = F0 * t1 - F1 * t0
+
+
+@jit
+def _integrate_state(
+    nodes: FloatArray,
+    comp: FloatArray,
+    A: FloatArray,
+    b: FloatArray,
+    i0: int,
+    i1: int,
+    y: FloatArray,
+    F: FloatArray,
+    ys: FloatArray,
+) -> None:
+    """Integrate as :func:`_integrate` without sensitivities: the same state, bit for bit.
+
+    A quarter less time than the general loop with no directions (measured), for the
+    chord steps that integrate the state alone.
+    """
+    ns = b.shape[0]
+    K = np.empty((ns, N_STATE))
+    yt = np.empty(N_STATE)
+    ys[i0, :] = y
+    for i in range(i0, i1):
+        h = nodes[i + 1] - nodes[i]
+        for j in range(ns):
+            yt[:] = y
+            for q in range(j):
+                aq = A[j, q]
+                if aq != 0.0:
+                    ha = h * aq
+                    for e in range(N_STATE):
+                        yt[e] += ha * K[q, e]
+            cj = comp[i, j]
+            _rhs_state(yt, F, cj[0], cj[1], cj[2], cj[3], K[j])
+        for j in range(ns):
+            bj = b[j]
+            if bj != 0.0:
+                hb = h * bj
+                for e in range(N_STATE):
+                    y[e] += hb * K[j, e]
+        ys[i + 1, :] = y
+
+
+@jit
 def _integrate(
     nodes: FloatArray,
     comp: FloatArray,
@@ -373,6 +450,9 @@ def _integrate(
     """
     ns = b.shape[0]
     nd = Y.shape[0]
+    if nd == 0:
+        _integrate_state(nodes, comp, A, b, i0, i1, y, F, ys)
+        return
     K = np.empty((ns, N_STATE))
     KY = np.empty((ns, nd, N_STATE))
     yt = np.empty(N_STATE)
@@ -995,3 +1075,270 @@ def apply_step(
         n = dx.shape[0]
         for q in range(3):
             F[q] += dx[n - 3 + q] / (cm * length)
+
+
+# --------------------------------------------------------------------------- warm pose solve
+
+#: Status codes of the Newton solvers (:mod:`bearingless.flexbeam.shooting` re-exports
+#: the first three) and of :func:`warm_pose`, whose ``NOT_WARM`` means that its path does
+#: not apply (arguments to be checked, a guess of other built-in angles, a non-finite
+#: start, several shooting segments): the caller takes the general path.
+CONVERGED, MAX_ITER, DIVERGED, NOT_WARM = 0, 1, 2, 3
+
+
+@jit
+def _lu_solve(A: FloatArray, B: FloatArray) -> bool:
+    """Overwrite ``B`` (n, m) with ``A^-1 B`` and ``A`` (n, n) with its LU factors.
+
+    Gaussian elimination with partial pivoting (as LAPACK's ``dgesv``, which rounds its
+    updates in another order). Returns False for an exactly zero pivot (``A`` singular,
+    where ``numpy.linalg`` raises ``LinAlgError``).
+    """
+    n = A.shape[0]
+    m = B.shape[1]
+    for k in range(n):
+        p = k
+        big = abs(A[k, k])
+        for i in range(k + 1, n):
+            if abs(A[i, k]) > big:
+                big = abs(A[i, k])
+                p = i
+        if big == 0.0:
+            return False
+        if p != k:
+            for j in range(n):
+                A[k, j], A[p, j] = A[p, j], A[k, j]
+            for j in range(m):
+                B[k, j], B[p, j] = B[p, j], B[k, j]
+        inv = 1.0 / A[k, k]
+        for i in range(k + 1, n):
+            f = A[i, k] * inv
+            A[i, k] = f
+            for j in range(k + 1, n):
+                A[i, j] -= f * A[k, j]
+            for j in range(m):
+                B[i, j] -= f * B[k, j]
+    for k in range(n - 1, -1, -1):
+        for j in range(m):
+            acc = B[k, j]
+            for q in range(k + 1, n):
+                acc -= A[k, q] * B[q, j]
+            B[k, j] = acc / A[k, k]
+    return True
+
+
+@jit
+def _warm_arguments_fit(u: FloatArray, C: FloatArray, C_root_g: FloatArray, C0: FloatArray) -> bool:
+    """Return whether ``u`` is finite, ``C`` a rotation and the guess's root this beam's.
+
+    The checks of ``solve_tip_pose``'s arguments (``|C^T C - I| <= 1e-9 + 1e-5 I``, as
+    ``arguments.rotation_matrix``) and of its ``rotated`` guess; where one fails the
+    general path raises its message or turns the guess.
+    """
+    for q in range(3):
+        if not np.isfinite(u[q]):
+            return False
+        for p in range(3):
+            if C_root_g[p, q] != C0[p, q]:
+                return False
+            d = C[0, p] * C[0, q] + C[1, p] * C[1, q] + C[2, p] * C[2, q]
+            if p == q:
+                if not abs(d - 1.0) <= 1e-9 + 1e-5:
+                    return False
+            elif not abs(d) <= 1e-9:
+                return False
+    return True
+
+
+@jit
+def warm_pose(
+    nodes: FloatArray,
+    comp: FloatArray,
+    A: FloatArray,
+    b: FloatArray,
+    C0: FloatArray,
+    tip0: FloatArray,
+    ea_nodes: FloatArray,
+    length: float,
+    cm: float,
+    ei_bending: float,
+    kl_per_segment: float,
+    K_g: FloatArray,
+    F_g: FloatArray,
+    M_g: FloatArray,
+    r_g: FloatArray,
+    C_g: FloatArray,
+    u_g: FloatArray,
+    C_root_g: FloatArray,
+    residual_g: float,
+    u: FloatArray,
+    C: FloatArray,
+    tol: float,
+    max_iter: int,
+    predictor_error: float,
+    contraction: float,
+    ys: FloatArray,
+    out: FloatArray,
+) -> tuple[int, int, float, float, int, int]:
+    r"""Solve a one-segment pose from a neighbour with its stiffness: the whole warm solve.
+
+    The compiled form of ``warm_start.from_neighbour`` with ``Shooting.chord``,
+    ``Shooting.stiffness`` and the data of ``Shooting.solution``: the start
+    :func:`neighbour_start` (``K_g, F_g, M_g`` the neighbour's stiffness and tip loads,
+    ``r_g`` its tip position, ``C_g`` its elastic tip rotation, ``u_g`` its tip
+    displacement, ``C_root_g`` its root rotation, ``residual_g`` its residual), then
+    chord steps with its inverse Jacobian integrating the state alone until the
+    residual is predicted (linear contraction at the slowest rate seen) to meet ``tol``,
+    from there (or after a step that reduces the residual by less than
+    ``contraction``) Newton steps with the exact Jacobian; the converged state
+    integrated with its sensitivities gives the exact tip stiffness by the implicit
+    function theorem. Grid arguments as :func:`integrate_segments` (``C0, tip0``: the
+    root rotation and undeformed tip, ``ea_nodes``: ``EA`` at the nodes,
+    ``ei_bending``: the smallest bending stiffness, for the segment count with
+    ``kl_per_segment``); the pose sought ``u`` [m], ``C`` [-].
+
+    Writes the node states ``ys`` (n + 1, 15) and ``out`` (66,): ``F, M`` (tip loads
+    [N, N m]), ``u, C`` (tip pose reached, ``C`` row-major), ``-F, -M_R`` (root loads),
+    ``K`` (6, 6, row-major), and the predicted start loads. Returns ``(status,
+    iterations, residual, smallest stretch 1 + N/EA, integrations with sensitivities,
+    integrations of the state alone)``; ``status`` is :data:`CONVERGED`,
+    :data:`MAX_ITER`, :data:`DIVERGED` (the chord failed: the caller runs Newton) or
+    :data:`NOT_WARM`.
+
+    Notes
+    -----
+    The start :math:`(F, M) = (F_g, M_g) + K_g\,(u - u_g,\ \log(C C_g^T))` at the target
+    tip, the chord and Newton steps and the stiffness
+    :math:`J\,dx = -\partial R/\partial(u_t, \phi_t)` are those of the Python path
+    (``docs/theory.md`` §4.2, "Newton, continuation, cold poses"; §4.5); the 6x6 solves
+    by :func:`_lu_solve` and the products by loops round differently from LAPACK and
+    BLAS (the results agree to round-off).
+    """
+    nn = nodes.shape[0]
+    if not _warm_arguments_fit(u, C, C_root_g, C0):
+        return NOT_WARM, 0, np.inf, 0.0, 0, 0
+    dr = np.empty(3)
+    for q in range(3):
+        dr[q] = u[q] - u_g[q]
+    loads = out[60:66]
+    jac_inv = np.empty((6, 6))
+    delta, norm0 = neighbour_start(K_g, F_g, M_g, r_g, C_g, dr, C, length, cm, loads, jac_inv)
+    finite = True
+    for q in range(6):
+        finite = finite and np.isfinite(loads[q])
+    if not (norm0 < np.inf and finite):
+        return NOT_WARM, 0, np.inf, 0.0, 0, 0
+    # one shooting segment (shooting.segment_nodes)
+    force = np.sqrt(loads[0] * loads[0] + loads[1] * loads[1] + loads[2] * loads[2])
+    x = min(length * np.sqrt(abs(force) / ei_bending) / kl_per_segment, nn - 1)
+    if np.ceil(x) > 1.0:
+        return NOT_WARM, 0, np.inf, 0.0, 0, 0
+    sn = np.empty(2, dtype=np.int64)
+    sn[0], sn[1] = 0, nn - 1
+    # the target tip and the start (Shooting.start at the target tip)
+    r_t = np.empty(3)
+    C_t = np.empty((3, 3))
+    for p in range(3):
+        r_t[p] = tip0[p] + u[p]
+        for q in range(3):
+            C_t[p, q] = C[p, 0] * C0[0, q] + C[p, 1] * C0[1, q] + C[p, 2] * C0[2, q]
+    F = np.empty(3)
+    Rs = np.zeros((1, 3))
+    Cs = np.empty((1, 3, 3))
+    Ms = np.empty((1, 3))
+    Cs[0] = C0
+    F[:] = loads[0:3]
+    Ms[0, 0] = loads[3] + (r_t[1] * F[2] - r_t[2] * F[1])
+    Ms[0, 1] = loads[4] + (r_t[2] * F[0] - r_t[0] * F[2])
+    Ms[0, 2] = loads[5] + (r_t[0] * F[1] - r_t[1] * F[0])
+    yend = np.empty((1, N_STATE))
+    Yend = np.zeros((1, N_DIR, N_STATE))
+    R = np.empty(6)
+    Rj = np.empty(6)
+    J = np.empty((6, 6))
+    dx = np.empty(6)
+    no_moment = np.zeros(3)
+    # Shooting.chord
+    full = predictor_error * delta * delta + residual_g <= tol
+    iters, res_old, norm_old, rate = 0, np.inf, norm0, 0.0
+    n_full, n_state = 0, 0
+    while True:
+        integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, full, full, ys, yend, Yend)
+        if full:
+            n_full += 1
+        else:
+            n_state += 1
+        res = tip_residual(yend[0], r_t, C_t, length, R)
+        if res <= tol:
+            if not full:  # the same state again, with its sensitivities for K
+                integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, True, True, ys, yend, Yend)
+                n_full += 1
+            break
+        norm = np.inf
+        if res < np.inf:
+            norm = 0.0
+            for q in range(6):
+                norm += R[q] * R[q]
+        if iters >= max_iter:
+            return MAX_ITER, iters, res, 0.0, n_full, n_state
+        if not norm < norm_old:
+            return DIVERGED, iters, res, 0.0, n_full, n_state
+        if not (full or res < contraction * res_old):
+            full = True  # the chord stalls: Newton from here, with this state's Jacobian
+            integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, True, True, ys, yend, Yend)
+            n_full += 1
+        iters += 1
+        if full:
+            assemble(sn, Rs, Cs, Ms, yend, Yend, POSE, no_moment, r_t, C_t, length, cm, Rj, J)
+            jac_inv[:, :] = 0.0
+            for q in range(6):
+                jac_inv[q, q] = 1.0
+            if not _lu_solve(J, jac_inv):
+                return DIVERGED, iters, res, 0.0, n_full, n_state
+        # the contraction is linear but uneven: predict with the slowest seen so far
+        seen = res / res_old if res_old < np.inf else res / max(delta, res)
+        if seen > rate:
+            rate = seen
+        full = full or rate * res <= tol
+        res_old, norm_old = res, norm
+        for p in range(6):
+            acc = 0.0
+            for q in range(6):
+                acc += jac_inv[p, q] * R[q]
+            dx[p] = -acc
+        apply_step(dx, 1, POSE, Rs, Cs, Ms, F, length, cm)
+    # Shooting.stiffness: the POSE system about the tip pose reached
+    tip = yend[0]
+    C_end = np.empty((3, 3))
+    _end_rotation(tip, C_end)
+    assemble(
+        sn, Rs, Cs, Ms, yend, Yend, POSE, tip[12:15], tip[0:3].copy(), C_end, length, cm, Rj, J
+    )
+    X = np.zeros((6, 6))
+    for q in range(3):
+        X[q, q] = 1.0 / length
+        X[3 + q, 3 + q] = 1.0
+    if not _lu_solve(J, X):
+        return DIVERGED, iters, res, 0.0, n_full, n_state
+    K = np.empty((6, 6))
+    stiffness_rows(X, Yend[0], 1, length, cm, K)
+    # Shooting.solution: its fields, and the smallest stretch 1 + (C e1 . F) / EA
+    stretch = np.inf
+    for i in range(nn):
+        s = 1.0 + (ys[i, 3] * F[0] + ys[i, 6] * F[1] + ys[i, 9] * F[2]) / ea_nodes[i]
+        if s < stretch or s != s:  # a NaN stays
+            stretch = s
+    for q in range(3):
+        out[q] = F[q]
+        out[3 + q] = tip[12 + q]
+        out[6 + q] = tip[q] - tip0[q]
+        out[18 + q] = -F[q]
+        out[21 + q] = -Ms[0, q]
+        for p in range(3):
+            out[9 + 3 * q + p] = (
+                C_end[q, 0] * C0[p, 0] + C_end[q, 1] * C0[p, 1] + C_end[q, 2] * C0[p, 2]
+            )
+    for p in range(6):
+        for q in range(6):
+            out[24 + 6 * p + q] = K[p, q]
+    return CONVERGED, iters, res, stretch, n_full, n_state

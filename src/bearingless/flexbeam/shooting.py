@@ -43,7 +43,7 @@ Array = NDArray[np.float64]
 TABLEAU = kernel.RK8
 
 #: Newton status codes.
-CONVERGED, MAX_ITER, DIVERGED = 0, 1, 2
+CONVERGED, MAX_ITER, DIVERGED = kernel.CONVERGED, kernel.MAX_ITER, kernel.DIVERGED
 
 #: The tip pose target of a ``LOADS`` system, which has none: ``(r_t, C_t)``.
 NO_POSE = (np.zeros(3), np.eye(3))

@@ -60,7 +60,7 @@ from .grid import Grid, grid
 from .properties import FlexbeamProperties
 from .shooting import CONVERGED, NO_POSE, Shooting, continuation, segment_nodes
 from .solution import FlexbeamSolution, tip_stiffness
-from .warm_start import from_neighbour, rotated
+from .warm_start import compiled_from_neighbour, from_neighbour, rotated
 
 __all__ = [
     "perturbation_scales",
@@ -270,6 +270,23 @@ def solve_tip_pose(
     unloaded beam, each step a dead-load equilibrium, which selects the branch connected
     to it (docs/theory.md).
     """
+    if (  # the blade equilibrium's call: one compiled solve, else the general path
+        type(guess) is FlexbeamSolution
+        and guess.stiffness is not None
+        and type(displacement) is np.ndarray
+        and type(rotation) is np.ndarray
+        and displacement.shape == (3,)
+        and rotation.shape == (3, 3)
+        and displacement.dtype == rotation.dtype == np.float64
+        and isinstance(tol, float)
+        and type(max_iter) is int
+    ):
+        sol = compiled_from_neighbour(
+            grid(props, steps), guess, displacement.copy(), rotation.copy(), float(tol),
+            max_iter, steps,
+        )  # fmt: skip
+        if sol is not None:
+            return sol
     check_guess(guess)
     g = grid(props, steps)
     u = vec3("displacement", displacement, "m")

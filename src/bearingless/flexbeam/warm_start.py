@@ -17,12 +17,12 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
-from . import kernel
+from . import kernel, shooting
 from .grid import Grid
-from .shooting import Shooting, segment_nodes
+from .shooting import Shooting, segment_nodes, stage_compliances
 from .solution import FlexbeamSolution
 
-__all__ = ["PREDICTOR_ERROR", "from_neighbour", "rotated"]
+__all__ = ["PREDICTOR_ERROR", "compiled_from_neighbour", "from_neighbour", "rotated"]
 
 Array = NDArray[np.float64]
 
@@ -105,3 +105,59 @@ def from_neighbour(
         return sol
     sh.start(F, M, guess, r_t)
     return converged(sh, sh.newton(kernel.POSE, M, r_t, C_t, tol, max_iter, norm0))
+
+
+def compiled_from_neighbour(
+    g: Grid,
+    guess: FlexbeamSolution,
+    u: Array,
+    C: Array,
+    tol: float,
+    max_iter: int,
+    steps: int,
+) -> FlexbeamSolution | None:
+    r"""Solve a pose as :func:`from_neighbour`, in one compiled call, or None.
+
+    :func:`bearingless.flexbeam.kernel.warm_pose`: the start, the chord and Newton steps
+    of :meth:`Shooting.chord`, the stiffness and the solution's fields of one shooting
+    segment, for a guess that carries its stiffness. None where that path does not
+    apply or does not converge (``u`` not finite, ``C`` not a rotation, the guess of
+    other built-in angles, several shooting segments, a failed chord, a stretch ``1 +
+    N/EA <= 0``): the caller then takes the general path, which raises the messages,
+    turns the guess (:func:`rotated`) or runs Newton. ``u`` (3,) [m] and ``C`` (3, 3) [-]
+    writable float64 arrays (the types the kernel is compiled for), ``steps`` recorded
+    in the solution. The results equal :func:`from_neighbour`'s to round-off (its 6x6
+    solves and products are loops instead of LAPACK and BLAS).
+    """
+    K = guess.stiffness
+    assert K is not None
+    A, b, c = shooting.TABLEAU
+    ys = np.empty((g.nodes.size, kernel.N_STATE))
+    out = np.empty(66)
+    status, iters, res, stretch, _, _ = kernel.warm_pose(
+        g.nodes, stage_compliances(g, c), A, b, g.C0, g.tip0, g.ea_nodes, g.length, g.cm,
+        g.ei_bending, shooting.KL_PER_SEGMENT, K, guess.tip_force, guess.tip_moment,
+        guess.positions[-1], guess.tip_rotation, guess.tip_displacement, guess.rotations[0],
+        guess.residual, u, C, tol, max_iter, PREDICTOR_ERROR, shooting.CHORD_CONTRACTION,
+        ys, out,
+    )  # fmt: skip
+    if status != kernel.CONVERGED or not stretch > 0.0:
+        return None
+    ys.setflags(write=False)
+    out.setflags(write=False)
+    return FlexbeamSolution._frozen(
+        tip_force=out[0:3],
+        tip_moment=out[3:6],
+        tip_displacement=out[6:9],
+        tip_rotation=out[9:18].reshape(3, 3),
+        root_force=out[18:21],
+        root_moment=out[21:24],
+        stations=g.nodes,
+        positions=ys[:, 0:3],
+        rotations=ys[:, 3:12].reshape(-1, 3, 3),
+        internal_moments=ys[:, 12:15],
+        iterations=iters,
+        residual=res,
+        steps=steps,
+        stiffness=out[24:60].reshape(6, 6),
+    )
