@@ -38,7 +38,11 @@ scaled residuals.
 
 The Newton loops that drive these are :class:`bearingless.flexbeam.shooting.Shooting`'s,
 a few numpy calls per iteration: small compiled entries compile in seconds, where one
-compiled Newton loop inlining them all took half a minute.
+compiled Newton loop inlining them all took half a minute. The exception is the blade
+equilibrium's call, a one-segment pose from a neighbour with its stiffness, solved in
+one compiled call (:func:`warm_pose`: the same steps as the Python path, which remains
+for everything else); it calls the other kernels with the argument types of the Python
+path, so that their compiled versions serve and only its own body is compiled.
 
 Symbols: ``F`` tip force [N], ``C0`` = ``C_hub_root``, ``EA, GJ, EIf, EIl`` [N, N m^2]
 and their reciprocals ``iEA, ...``.
@@ -1159,6 +1163,7 @@ def warm_pose(
     C0: FloatArray,
     tip0: FloatArray,
     ea_nodes: FloatArray,
+    sn: IntArray,
     length: float,
     cm: float,
     ei_bending: float,
@@ -1193,9 +1198,10 @@ def warm_pose(
     ``contraction``) Newton steps with the exact Jacobian; the converged state
     integrated with its sensitivities gives the exact tip stiffness by the implicit
     function theorem. Grid arguments as :func:`integrate_segments` (``C0, tip0``: the
-    root rotation and undeformed tip, ``ea_nodes``: ``EA`` at the nodes,
-    ``ei_bending``: the smallest bending stiffness, for the segment count with
-    ``kl_per_segment``); the pose sought ``u`` [m], ``C`` [-].
+    root rotation and undeformed tip, ``ea_nodes``: ``EA`` at the nodes, ``sn`` the
+    nodes ``(0, n)`` of the one segment, ``ei_bending``: the smallest bending stiffness,
+    for the segment count with ``kl_per_segment``); the pose sought ``u`` [m], ``C``
+    [-].
 
     Writes the node states ``ys`` (n + 1, 15) and ``out`` (66,): ``F, M`` (tip loads
     [N, N m]), ``u, C`` (tip pose reached, ``C`` row-major), ``-F, -M_R`` (root loads),
@@ -1233,8 +1239,10 @@ def warm_pose(
     x = min(length * np.sqrt(abs(force) / ei_bending) / kl_per_segment, nn - 1)
     if np.ceil(x) > 1.0:
         return NOT_WARM, 0, np.inf, 0.0, 0, 0
-    sn = np.empty(2, dtype=np.int64)
-    sn[0], sn[1] = 0, nn - 1
+    # the segment count and mode as run-time integers: the callees' compiled versions
+    # for the Python path serve (literal constants would compile new ones)
+    S = sn.shape[0] - 1
+    mode = POSE + 0 * S
     # the target tip and the start (Shooting.start at the target tip)
     r_t = np.empty(3)
     C_t = np.empty((3, 3))
@@ -1257,71 +1265,84 @@ def warm_pose(
     Rj = np.empty(6)
     J = np.empty((6, 6))
     dx = np.empty(6)
-    no_moment = np.zeros(3)
-    # Shooting.chord
+    # Shooting.chord, each integration, system and solve at one call site (the compiled
+    # size: every call site of a kernel is a copy of it to optimize)
     full = predictor_error * delta * delta + residual_g <= tol
     iters, res_old, norm_old, rate = 0, np.inf, norm0, 0.0
+    res, norm = np.inf, np.inf
     n_full, n_state = 0, 0
+    sens = full  # the next integration with the sensitivities
+    again = False  # the last state integrated again, with its sensitivities
+    X = np.empty((6, 6))
+    M_at = np.zeros(3)
+    r_at = r_t.copy()
+    C_at = C_t.copy()
+    stiff = False  # converged: the system about the tip reached, for K
     while True:
-        integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, full, full, ys, yend, Yend)
-        if full:
+        integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, sens, sens, ys, yend, Yend)
+        if sens:
             n_full += 1
         else:
             n_state += 1
-        res = tip_residual(yend[0], r_t, C_t, length, R)
-        if res <= tol:
-            if not full:  # the same state again, with its sensitivities for K
-                integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, True, True, ys, yend, Yend)
-                n_full += 1
-            break
-        norm = np.inf
-        if res < np.inf:
-            norm = 0.0
-            for q in range(6):
-                norm += R[q] * R[q]
-        if iters >= max_iter:
-            return MAX_ITER, iters, res, 0.0, n_full, n_state
-        if not norm < norm_old:
-            return DIVERGED, iters, res, 0.0, n_full, n_state
-        if not (full or res < contraction * res_old):
-            full = True  # the chord stalls: Newton from here, with this state's Jacobian
-            integrate_segments(nodes, comp, A, b, sn, Rs, Cs, Ms, F, True, True, ys, yend, Yend)
-            n_full += 1
-        iters += 1
-        if full:
-            assemble(sn, Rs, Cs, Ms, yend, Yend, POSE, no_moment, r_t, C_t, length, cm, Rj, J)
-            jac_inv[:, :] = 0.0
-            for q in range(6):
-                jac_inv[q, q] = 1.0
-            if not _lu_solve(J, jac_inv):
+        if not again:
+            res = tip_residual(yend[0], r_t, C_t, length, R)
+            if res <= tol:
+                if not sens:
+                    sens = again = True  # the same state again, with its sensitivities for K
+                    continue
+                stiff = True
+            else:
+                norm = np.inf
+                if res < np.inf:
+                    norm = 0.0
+                    for q in range(6):
+                        norm += R[q] * R[q]
+                if iters >= max_iter:
+                    return MAX_ITER, iters, res, 0.0, n_full, n_state
+                if not norm < norm_old:
+                    return DIVERGED, iters, res, 0.0, n_full, n_state
+                if not (full or res < contraction * res_old):
+                    # the chord stalls: Newton from here, with this state's Jacobian
+                    full = sens = again = True
+                    continue
+        elif res <= tol:
+            stiff = True
+        if not stiff:
+            again = False
+            iters += 1
+        if stiff or full:
+            X[:, :] = 0.0
+            if stiff:  # Shooting.stiffness: the POSE system about the tip pose reached
+                for q in range(3):
+                    M_at[q], r_at[q] = yend[0, 12 + q], yend[0, q]
+                    X[q, q] = 1.0 / length
+                    X[3 + q, 3 + q] = 1.0
+                _end_rotation(yend[0], C_at)
+            else:
+                for q in range(6):
+                    X[q, q] = 1.0
+            assemble(sn, Rs, Cs, Ms, yend, Yend, mode, M_at, r_at, C_at, length, cm, Rj, J)
+            if not _lu_solve(J, X):
                 return DIVERGED, iters, res, 0.0, n_full, n_state
+            if stiff:
+                break
+            jac_inv[:, :] = X
         # the contraction is linear but uneven: predict with the slowest seen so far
         seen = res / res_old if res_old < np.inf else res / max(delta, res)
         if seen > rate:
             rate = seen
         full = full or rate * res <= tol
+        sens = full
         res_old, norm_old = res, norm
         for p in range(6):
             acc = 0.0
             for q in range(6):
                 acc += jac_inv[p, q] * R[q]
             dx[p] = -acc
-        apply_step(dx, 1, POSE, Rs, Cs, Ms, F, length, cm)
-    # Shooting.stiffness: the POSE system about the tip pose reached
-    tip = yend[0]
-    C_end = np.empty((3, 3))
-    _end_rotation(tip, C_end)
-    assemble(
-        sn, Rs, Cs, Ms, yend, Yend, POSE, tip[12:15], tip[0:3].copy(), C_end, length, cm, Rj, J
-    )
-    X = np.zeros((6, 6))
-    for q in range(3):
-        X[q, q] = 1.0 / length
-        X[3 + q, 3 + q] = 1.0
-    if not _lu_solve(J, X):
-        return DIVERGED, iters, res, 0.0, n_full, n_state
+        apply_step(dx, S, mode, Rs, Cs, Ms, F, length, cm)
+    tip, C_end = yend[0], C_at
     K = np.empty((6, 6))
-    stiffness_rows(X, Yend[0], 1, length, cm, K)
+    stiffness_rows(X, Yend[0], S, length, cm, K)
     # Shooting.solution: its fields, and the smallest stretch 1 + (C e1 . F) / EA
     stretch = np.inf
     for i in range(nn):

@@ -33,6 +33,7 @@ __all__ = [
     "TABLEAU",
     "Shooting",
     "continuation",
+    "one_segment",
     "segment_nodes",
     "stage_compliances",
 ]
@@ -59,6 +60,11 @@ def segment_nodes(g: Grid, force: float) -> NDArray[np.int64]:
     # on Python floats (numpy's numbers): an infinite force takes every step, a NaN one
     x = min(g.length * math.sqrt(abs(force) / g.ei_bending) / KL_PER_SEGMENT, n)
     return _split(n, 1 if math.isnan(x) else max(1, math.ceil(x)))
+
+
+def one_segment(g: Grid) -> NDArray[np.int64]:
+    """Return the nodes ``(0, n)`` of a single shooting segment on ``g`` (read-only)."""
+    return _split(g.nodes.size - 1, 1)
 
 
 @functools.lru_cache(maxsize=256)

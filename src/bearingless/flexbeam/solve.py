@@ -273,6 +273,7 @@ def solve_tip_pose(
     if (  # the blade equilibrium's call: one compiled solve, else the general path
         type(guess) is FlexbeamSolution
         and guess.stiffness is not None
+        and not guess.stiffness.flags.writeable  # an unpickled guess: other compiled types
         and type(displacement) is np.ndarray
         and type(rotation) is np.ndarray
         and displacement.shape == (3,)

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from . import kernel, shooting
 from .grid import Grid
-from .shooting import Shooting, segment_nodes, stage_compliances
+from .shooting import Shooting, one_segment, segment_nodes, stage_compliances
 from .solution import FlexbeamSolution
 
 __all__ = ["PREDICTOR_ERROR", "compiled_from_neighbour", "from_neighbour", "rotated"]
@@ -135,7 +135,8 @@ def compiled_from_neighbour(
     ys = np.empty((g.nodes.size, kernel.N_STATE))
     out = np.empty(66)
     status, iters, res, stretch, _, _ = kernel.warm_pose(
-        g.nodes, stage_compliances(g, c), A, b, g.C0, g.tip0, g.ea_nodes, g.length, g.cm,
+        g.nodes, stage_compliances(g, c), A, b, g.C0, g.tip0, g.ea_nodes, one_segment(g),
+        g.length, g.cm,
         g.ei_bending, shooting.KL_PER_SEGMENT, K, guess.tip_force, guess.tip_moment,
         guess.positions[-1], guess.tip_rotation, guess.tip_displacement, guess.rotations[0],
         guess.residual, u, C, tol, max_iter, PREDICTOR_ERROR, shooting.CHORD_CONTRACTION,
