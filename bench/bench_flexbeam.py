@@ -81,17 +81,24 @@ def best_time(fn: Callable[[], object], seconds: float = 0.4) -> float:
 def integrations(fn: Callable[[], object]) -> tuple[int, int]:
     """Return the integrations ``fn()`` makes: (with sensitivities, state only)."""
     count = [0, 0]
-    integrate = kernel.integrate_segments
+    integrate, warm = kernel.integrate_segments, kernel.warm_pose
 
     def counted(*args: object) -> None:
-        count[0 if args[12] or args[13] else 1] += 1
+        count[0 if args[9] or args[10] else 1] += 1  # moment_dirs, force_dirs
         integrate(*args)  # type: ignore[arg-type]
 
+    def counted_warm(*args: object) -> tuple[int, int, float, float, int, int]:
+        found = warm(*args)  # type: ignore[arg-type]
+        count[0] += found[4]  # the compiled warm solve counts its own integrations
+        count[1] += found[5]
+        return found
+
     kernel.integrate_segments = counted  # type: ignore[assignment]
+    kernel.warm_pose = counted_warm  # type: ignore[assignment]
     try:
         fn()
     finally:
-        kernel.integrate_segments = integrate
+        kernel.integrate_segments, kernel.warm_pose = integrate, warm
     return count[0], count[1]
 
 
