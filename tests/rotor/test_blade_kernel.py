@@ -23,7 +23,7 @@ from bearingless.hub_fixed import (
     blade_loads,
     blade_loads_reference,
 )
-from bearingless.rotor import CONTROL_SYSTEM_CLASSES
+from bearingless.rotor import CONTROL_SYSTEM_CLASSES, STEP_DIRECTIONS, StepBatch, step_directions
 from blade_states import random_inputs
 
 PRESETS = [name for name, _ in list_presets()]
@@ -112,3 +112,35 @@ def test_replaced_control_is_repacked() -> None:
     assert bare.key != rotor.key
     args = random_inputs(np.random.default_rng(4), "hover", derivative=False)
     _assert_same(blade_loads(bare, **args), blade_loads_reference(bare, **args), "no damper")
+
+
+@pytest.mark.parametrize("variant", ["preset", "variant", "vacuum"])
+@pytest.mark.parametrize("preset", ["nominal", "case-II", "case-IV-T"])
+def test_step_batch_is_the_kernel_of_its_complex_inputs(preset: str, variant: str) -> None:
+    # StepBatch builds the complex-step rows itself and skips the wrapper; the compiled
+    # rows are the same, so the numbers are those of blade_loads of the same complex
+    # inputs bit for bit (in every direction of STEP_DIRECTIONS, in a shuffled order)
+    rotor = _rotor(preset, variant)
+    rng = np.random.default_rng(len(preset) + len(variant))
+    names = list(STEP_DIRECTIONS)
+    rng.shuffle(names)
+    state = np.concatenate([0.02 * rng.standard_normal(6), [0.1, 0.05]])
+    batch = StepBatch.allocate(rotor.kernel, step_directions(names), 1e-30)
+    batch.evaluate(state)
+    n = len(names)
+    z = np.zeros((n, 20), dtype=complex)
+    z[:, :18] = np.concatenate([state[:6], np.zeros(12)])
+    z[:, 18:] = state[6:]
+    z[np.arange(n), step_directions(names)] += 1e-30j
+    loads = blade_loads(rotor, z[:, :6], z[:, 6:12], z[:, 12:18], z[:, 18], z[:, 19])
+    for k, name in enumerate(("force", "moment", "aero_force", "aero_moment")):
+        assert np.array_equal(batch.vectors[k], getattr(loads, name)), name
+    for k, name in enumerate(("C_el", "C_hub_tip", "C_hub_blade", "H")):
+        assert np.array_equal(batch.matrices[k], getattr(loads.pose, name)), name
+    lifting = rotor.kernel.lifting
+    assert np.array_equal(batch.angles[:, lifting], loads.angle_of_attack)
+
+
+def test_step_directions_name_the_unknown_direction() -> None:
+    with pytest.raises(ValueError, match=r"\['pitch'\]"):
+        step_directions(["u", "pitch"])

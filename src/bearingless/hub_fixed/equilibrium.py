@@ -77,11 +77,12 @@ from ..rotor import (
     BladeLoads,
     BladePose,
     RotorModel,
+    StepBatch,
     blade_loads,
     blade_loads_reference,
-    momentum_inflow_residual,
-    rotor_thrust,
+    step_directions,
 )
+from .kernel import equilibrium_rows
 from .target import Target
 
 __all__ = [
@@ -92,6 +93,7 @@ __all__ = [
     "UNKNOWNS",
     "BladeLoads",
     "Equilibrium",
+    "LoadDerivatives",
     "RotorModel",
     "blade_loads",
     "blade_loads_reference",
@@ -120,16 +122,26 @@ TARGET_ROW = CONTROL
 _N_UNKNOWNS = len(UNKNOWNS)
 
 _COMPLEX_STEP = 1e-30
-#: Complex-step perturbations of the unknowns x = (q, c, lambda), one batch row each: the
-#: real part of any row is the value at x.
-_STEPS = 1j * _COMPLEX_STEP * np.eye(_N_UNKNOWNS)
-_ZERO_RATES = np.zeros((_N_UNKNOWNS, len(BLADE_DOFS)), dtype=complex)
+#: Complex-step perturbations of the unknowns x = (q, c, lambda), one batch row each
+#: (:class:`~bearingless.rotor.StepBatch`): row k moves unknown k; the real part of any
+#: row is the value at x.
+_DIRECTIONS = step_directions(UNKNOWNS)
 
 
 def pitch_075(pose: BladePose) -> Array:
     """Return the blade pitch at 0.75 R, the third angle of ``C_hub_blade`` [rad], shape (n,)."""
     C = pose.C_hub_blade
     return np.arctan(C[:, 2, 1] / C[:, 2, 2])
+
+
+@dataclass(frozen=True, slots=True)
+class LoadDerivatives:
+    """Derivatives of the blade-side loads at one state, from a complex-step batch."""
+
+    #: the state ``x = (q, c, lambda)`` they were taken at [m, rad, rad or m, -], (8,)
+    state: Array
+    #: d(F_b, M_b)/dx (6, 8) [N/m, N, N m/m, N m per unit of x], column k along unknown k
+    wrt_state: Array
 
 
 @dataclass(frozen=True, slots=True)
@@ -162,6 +174,11 @@ class Equilibrium:
     #: ``inflow_ratio``), from the blade loads of the last iterate; read by
     #: :func:`bearingless.hub_fixed.blade_loading`
     angles_of_attack: Array = field(default_factory=lambda: np.zeros(0))
+    #: the blade-side loads' derivatives at the converged state, those of the last Newton
+    #: iterate (whose state is the equilibrium's): :func:`bearingless.hub_fixed.linearize_hub_fixed`
+    #: takes ``dL/dq`` from them when their state is this one's and ``key`` the model's.
+    #: None where there are none (a guess of :func:`extrapolate`, a forward-flight mean state)
+    load_derivatives: LoadDerivatives | None = None
 
     @property
     def tip_rotation(self) -> Array:
@@ -247,15 +264,16 @@ def solve_equilibrium(
     equations = _equations(rotor, target)
     neighbour = _on_branch(rotor, target, guess)
     x, flexbeam_start = _starting_point(equations, guess, neighbour)
-    x, last, iterations, residual = _newton(equations, x, flexbeam_start)
-    tangent, inflow_tangent = _tangents(equations, last.J)
+    last = _Iterate.allocate(equations)
+    iterations, residual, flexbeam = _newton(equations, x, flexbeam_start, last)
+    tangent, inflow_tangent = _tangents(equations, last)
     return Equilibrium(
         q=x[BLADE].copy(),
         control_input=float(x[CONTROL]),
         inflow_ratio=float(x[INFLOW]),
-        thrust=float(_value(last.thrust)),
-        pitch_075=float(_value(pitch_075(last.pose))),
-        flexbeam=last.flexbeam,
+        thrust=float(last.values[0]),
+        pitch_075=float(last.values[1]),
+        flexbeam=flexbeam,
         tip_stiffness=last.tip_stiffness,
         iterations=iterations,
         residual=residual,
@@ -264,7 +282,8 @@ def solve_equilibrium(
         inflow_tangent=inflow_tangent,
         key=rotor.key,
         curvature=_curvature(tangent, neighbour, target),
-        angles_of_attack=_value(last.angle_of_attack).copy(),
+        angles_of_attack=last.batch.angles[0].real[rotor.kernel.lifting],
+        load_derivatives=LoadDerivatives(state=x, wrt_state=last.dL),
     )
 
 
@@ -278,6 +297,8 @@ class _Equations:
     inflow_ratio: float  #: lambda when it is not an unknown [-]
     scale: Array  #: load scale of each residual row, shape (n,)
     tol_flexbeam: float  #: tolerance of the flexbeam solve [-]
+    #: 1/(rho pi R^2 (Omega R)^2), thrust to C_T in the momentum row [1/N]; 0 without it
+    momentum_factor: float
 
     @property
     def n(self) -> int:
@@ -285,17 +306,38 @@ class _Equations:
         return _N_UNKNOWNS if self.solve_inflow else INFLOW
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class _Iterate:
-    """The residual and its Jacobian at one Newton iterate, with what they came from."""
+    """The residual, its Jacobian and their solves at the latest Newton iterate.
 
+    Work space of one solve, overwritten by each :func:`_residual`: the complex-step
+    batch of the blade loads and the arrays :func:`bearingless.hub_fixed.kernel.equilibrium_rows`
+    writes, with the flexbeam solution they were assembled with.
+    """
+
+    batch: StepBatch  #: the blade loads, row k perturbing unknown k of x
     R: Array  #: residual, shape (n,)
     J: Array  #: d R / d x, shape (n, 8): column INFLOW also when lambda is not an unknown
-    pose: BladePose  #: blade pose of the complex-step batch
-    thrust: Array  #: rotor thrust of the complex-step batch [N]
-    angle_of_attack: Array  #: section angles of attack of the complex-step batch [rad]
-    flexbeam: FlexbeamSolution  #: flexbeam solution at the tip pose
-    tip_stiffness: Array  #: exact 6x6 flexbeam tip stiffness
+    dL: Array  #: d(F_b, M_b)/dx of the blade loads, shape (6, 8)
+    #: J^{-1} (-R, e_target, -J[:, INFLOW]), shape (n, 3): the Newton step and the tangents
+    solutions: Array
+    values: Array  #: the thrust [N] and theta_0.75 [rad] at x
+    scaled_residual: float = math.inf  #: the largest |R_i| / scale_i [-]
+    singular: bool = False  #: whether the Jacobian has an exactly zero pivot
+    tip_stiffness: Array = field(default_factory=lambda: np.zeros((6, 6)))  #: its 6x6 K_tip
+
+    @classmethod
+    def allocate(cls, equations: _Equations) -> _Iterate:
+        """Return the work space of a solve of ``equations``."""
+        n = equations.n
+        return cls(
+            batch=StepBatch.allocate(equations.rotor.kernel, _DIRECTIONS, _COMPLEX_STEP),
+            R=np.empty(n),
+            J=np.empty((n, _N_UNKNOWNS)),
+            dL=np.empty((len(BLADE_DOFS), _N_UNKNOWNS)),
+            solutions=np.empty((n, 3)),
+            values=np.empty(2),
+        )
 
 
 def _equations(rotor: RotorModel, target: Target) -> _Equations:
@@ -334,6 +376,11 @@ def _equations(rotor: RotorModel, target: Target) -> _Equations:
         [rotor.flexbeam.axial_stiffness] + [s.axial_stiffness for s in rotor.flexbeam.sections]
     )
     tol_flexbeam = max(0.1 * cfg.solver.tolerance * F0 / EA, 1e-15)
+    momentum_factor = 0.0
+    if solve_inflow:  # momentum_inflow_residual's C_T = T / (rho A (Omega R)^2)
+        radius = model.radius
+        area = np.pi * radius * radius
+        momentum_factor = 1.0 / (model.air_density * area * (model.rotor_speed * radius) ** 2)
     return _Equations(
         rotor=rotor,
         target=target,
@@ -341,6 +388,7 @@ def _equations(rotor: RotorModel, target: Target) -> _Equations:
         inflow_ratio=lam_fixed,
         scale=scale[:n],
         tol_flexbeam=tol_flexbeam,
+        momentum_factor=momentum_factor,
     )
 
 
@@ -394,14 +442,18 @@ def _predictor(neighbour: Equilibrium, target: Target, inflow_ratio: float) -> A
 
 
 def _newton(
-    equations: _Equations, x: Array, flexbeam_start: FlexbeamSolution | None
-) -> tuple[Array, _Iterate, int, float]:
-    """Return the converged ``x``, its last iterate, the iterations and the scaled residual.
+    equations: _Equations,
+    x: Array,
+    flexbeam_start: FlexbeamSolution | None,
+    it: _Iterate,
+) -> tuple[int, float, FlexbeamSolution]:
+    """Return the iterations, scaled residual and flexbeam solution of Newton's method.
 
     Newton's method on the residual of :func:`_residual`, each step limited by
     :func:`_limit_rotation`, until the largest scaled residual is below
     ``solver.tolerance``; each flexbeam solve starts from the previous one. ``x`` is
-    updated in place.
+    updated in place to the converged state; ``it`` holds the last iterate's residual,
+    Jacobian and solves.
 
     Raises
     ------
@@ -414,26 +466,23 @@ def _newton(
     flexbeam = flexbeam_start
     res_norm = np.inf
     for iteration in range(1, max_iter + 1):
-        it = _residual(equations, x, flexbeam)
-        flexbeam = it.flexbeam
-        scaled = np.abs(it.R / equations.scale)
-        res_norm = float(scaled.max())
+        fb = _residual(equations, x, flexbeam, it)
+        flexbeam, res_norm = fb, it.scaled_residual
         if debug:
             logger.debug(
                 "equilibrium iteration %d: scaled residual %.3e (row %d)",
                 iteration,
                 res_norm,
-                int(np.argmax(scaled)),
+                int(np.argmax(np.abs(it.R / equations.scale))),
             )
         if res_norm < tol:
-            return x, it, iteration, res_norm
-        try:
-            dx = np.linalg.solve(it.J[:, :n], -it.R)
-        except np.linalg.LinAlgError as exc:
+            return iteration, res_norm, fb
+        if it.singular:
             raise ConvergenceError(
                 f"blade equilibrium: singular Jacobian at iteration {iteration} "
                 f"({_operating_point(rotor, target)})"
-            ) from exc
+            )
+        dx = it.solutions[:, 0]
         x[:n] += _limit_rotation(dx) * dx
     raise ConvergenceError(
         f"blade equilibrium did not converge in {max_iter} iterations at "
@@ -441,100 +490,76 @@ def _newton(
     )
 
 
-def _residual(equations: _Equations, x: Array, flexbeam_start: FlexbeamSolution | None) -> _Iterate:
-    """Return the residual and its exact Jacobian at ``x``.
+def _residual(
+    equations: _Equations, x: Array, flexbeam_start: FlexbeamSolution | None, it: _Iterate
+) -> FlexbeamSolution:
+    r"""Write into ``it`` the residual at ``x``, its Jacobian and solves; return the flexbeam.
 
-    One batched evaluation of the blade loads, row ``k`` perturbing unknown ``k`` by a
-    complex step (row ``INFLOW`` the inflow, also when it is set); the flexbeam solved
-    for the tip pose from ``flexbeam_start``; then the rows: the generalized forces
-    (:func:`_generalized_forces`), the target and the momentum balance.
+    One batched evaluation of the blade loads (:class:`~bearingless.rotor.StepBatch`),
+    row ``k`` perturbing unknown ``k`` by a complex step (row ``INFLOW`` the inflow,
+    also when it is set); the flexbeam solved for the tip pose from ``flexbeam_start``;
+    then the rows, compiled (:func:`bearingless.hub_fixed.kernel.equilibrium_rows`):
+    the generalized forces :math:`T^T (L_b - L_{fb})` with :math:`T = \mathrm{diag}(I, H)`
+    and their Jacobian :math:`T^T (\partial L_b/\partial x - K_{tip} T)` plus the change
+    of :math:`H^T` itself acting on the moment unbalance (zero at the solution, but it
+    keeps Newton quadratic on the way there); the target and the momentum balance; the
+    Newton step and the tangents of :func:`_tangents` from one LU factorization.
     """
     rotor, target = equations.rotor, equations.target
-    model, n = rotor.blade, equations.n
-    xc = x + _STEPS
-    loads = blade_loads(
-        rotor, xc[:, BLADE], _ZERO_RATES, _ZERO_RATES, xc[:, CONTROL], xc[:, INFLOW]
-    )
+    batch = it.batch
+    batch.evaluate(x)
     fb = solve_tip_pose(
         rotor.flexbeam,
         x[TRANSLATION].copy(),
-        np.ascontiguousarray(_value(loads.pose.C_el)),
+        np.ascontiguousarray(batch.matrices[0, 0].real),  # C_el at x
         guess=flexbeam_start,
         steps=rotor.cfg.solver.flexbeam_steps,
         tol=equations.tol_flexbeam,
         max_iter=rotor.cfg.solver.max_iterations,
     )
-    K_tip = tip_stiffness(fb)
-    R = np.empty(n)
-    J = np.empty((n, _N_UNKNOWNS))
-    R[BLADE], J[BLADE] = _generalized_forces(loads, fb, K_tip)
-    thrust_c = rotor_thrust(model, loads.aero_force)
-    # [H79]'s theta_0.75 or the thrust, against the target value
-    trimmed = pitch_075(loads.pose) if target.kind == "pitch" else thrust_c
-    R[TARGET_ROW] = _value(trimmed) - target.value
-    J[TARGET_ROW] = _derivative(trimmed)
-    if equations.solve_inflow:
-        r_in = momentum_inflow_residual(model, xc[:, INFLOW], thrust_c)
-        R[INFLOW] = _value(r_in)
-        J[INFLOW] = _derivative(r_in)
-    return _Iterate(
-        R=R,
-        J=J,
-        pose=loads.pose,
-        thrust=thrust_c,
-        angle_of_attack=loads.angle_of_attack,
-        flexbeam=fb,
-        tip_stiffness=K_tip,
+    K_tip = np.ascontiguousarray(tip_stiffness(fb), dtype=float)
+    it.scaled_residual, it.singular = equilibrium_rows(
+        batch.vectors,
+        batch.matrices,
+        float(x[INFLOW]),
+        np.ascontiguousarray(fb.tip_force, dtype=float),
+        np.ascontiguousarray(fb.tip_moment, dtype=float),
+        K_tip,
+        target.kind == "pitch",
+        float(target.value),
+        float(rotor.blade.blades),
+        equations.momentum_factor,
+        equations.scale,
+        _COMPLEX_STEP,
+        it.R,
+        it.J,
+        it.dL,
+        it.solutions,
+        it.values,
     )
+    it.tip_stiffness = K_tip
+    return fb
 
 
-def _generalized_forces(
-    loads: BladeLoads, fb: FlexbeamSolution, K_tip: Array
-) -> tuple[Array, Array]:
-    r"""Return the generalized forces :math:`T^T (L_b - L_{fb})` and their Jacobian.
-
-    :math:`T = \mathrm{diag}(I, H)` maps the coordinate rates to :math:`(\delta r_P,
-    \delta\phi)`. The Jacobian is :math:`T^T (\partial L_b/\partial x - K_{tip} T)`
-    plus the change of :math:`H^T` itself acting on the moment unbalance: zero at the
-    solution, but it keeps Newton quadratic on the way there.
-    """
-    pose = loads.pose
-    T = np.eye(len(BLADE_DOFS))
-    T[ROTATION, ROTATION] = _value(pose.H)
-    L = np.concatenate((loads.force, loads.moment), axis=1)  # (8, 6)
-    unbalance = _value(L) - np.concatenate((fb.tip_force, fb.tip_moment))
-    R = T.T @ unbalance
-    dL = L.imag.T / _COMPLEX_STEP  # (6, 8)
-    dL[:, BLADE] -= K_tip @ T
-    J = T.T @ dL
-    # batch rows ROTATION perturb the angles
-    J[ROTATION, ROTATION] += (unbalance[ROTATION] @ pose.H.imag[ROTATION]).T / _COMPLEX_STEP
-    return R, J
-
-
-def _tangents(equations: _Equations, J: Array) -> tuple[Array, Array]:
+def _tangents(equations: _Equations, it: _Iterate) -> tuple[Array, Array]:
     """Return the tangents ``dx/dv`` and ``dx/d lambda`` of the branch at the solution.
 
-    From the converged Jacobian, ``J dx = e_target dv - J_lambda d lambda``; the
-    inflow tangent is zero when lambda is solved for. Both are zero (no predictor)
-    when the Jacobian is singular.
+    From the converged Jacobian, ``J dx = e_target dv - J_lambda d lambda`` (solved with
+    the last iterate, :func:`_residual`); the inflow tangent is zero when lambda is
+    solved for. Both are zero (no predictor) when the Jacobian is singular.
     """
     n = equations.n
-    rhs = np.zeros((n, 2))
-    rhs[TARGET_ROW, 0] = 1.0
-    rhs[:, 1] = -J[:, INFLOW]
-    try:
-        sens = np.linalg.solve(J[:, :n], rhs)
-    except np.linalg.LinAlgError:
-        sens = np.full((n, 2), np.nan)
     tangent, inflow_tangent = np.zeros(_N_UNKNOWNS), np.zeros(_N_UNKNOWNS)
+    if it.singular:
+        return tangent, inflow_tangent  # no predictor from a singular point
+    sens = it.solutions[:, 1:]
+    # the entries that are not zero by construction: those solved for
+    if not np.isfinite(sens if not equations.solve_inflow else sens[:, 0]).all():
+        return tangent, inflow_tangent
     tangent[:n] = sens[:, 0]
     if not equations.solve_inflow:
         inflow_tangent[:n] = sens[:, 1]
         inflow_tangent[INFLOW] = 1.0
-    # the entries that are not zero by construction: those solved for
-    if not np.isfinite(sens if not equations.solve_inflow else sens[:, 0]).all():
-        tangent[:], inflow_tangent[:] = 0.0, 0.0  # no predictor from a singular point
     return tangent, inflow_tangent
 
 
@@ -550,18 +575,6 @@ def _curvature(tangent: Array, neighbour: Equilibrium | None, target: Target) ->
             curvature: Array = (tangent - neighbour.tangent) / step
             return curvature
     return np.zeros(_N_UNKNOWNS)
-
-
-def _value(batch: Array) -> Array:
-    """Return the value at ``x`` of a complex-step batch: the real part of one row."""
-    value: Array = batch[0].real
-    return value
-
-
-def _derivative(batch: Array) -> Array:
-    """Return the derivatives of a complex-step batch of scalars along the unknowns."""
-    derivative: Array = batch.imag / _COMPLEX_STEP
-    return derivative
 
 
 def _state(eq: Equilibrium) -> Array:

@@ -17,8 +17,14 @@ flexbeam's tip loads gain :math:`\beta_s \dot L_{fb} = \beta_s K_{tip} T \dot q`
 :math:`C` gains :func:`flexbeam_damping` (``docs/theory.md`` §4.9).
 :math:`K_{tip}` is the exact flexbeam tip stiffness; the blade-load derivatives are
 complex-step derivatives (step :math:`10^{-30}`: exact to round-off, no subtractive
-cancellation), all 18 directions in one batched evaluation. The control input and the
-inflow are frozen at their equilibrium values ([H79]'s quasi-steady model).
+cancellation) in one batched evaluation (:class:`bearingless.rotor.StepBatch`): the 12
+directions of :math:`\dot q` and :math:`\ddot q`, and :math:`\partial L_b/\partial q`
+those the equilibrium's last Newton iterate took at the same state
+(:attr:`Equilibrium.load_derivatives`, the same numbers); for an equilibrium without
+them, or of another model, the 6 directions of ``q`` join the batch. The matrices are
+assembled in compiled loops (:func:`bearingless.hub_fixed.kernel.linear_matrices`). The
+control input and the inflow are frozen at their equilibrium values ([H79]'s
+quasi-steady model).
 """
 
 from __future__ import annotations
@@ -29,19 +35,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..rotor import BLADE_DOFS, ROTATION
-from .equilibrium import Equilibrium, RotorModel, blade_loads
+from ..rotor import BLADE_DOFS, ROTATION, STEP_DIRECTIONS, StepBatch, step_directions
+from .equilibrium import BLADE, CONTROL, INFLOW, Equilibrium, RotorModel
+from .kernel import linear_matrices, load_derivatives
 
 __all__ = ["LinearSystem", "flexbeam_damping", "linearize_hub_fixed"]
 
 Array = NDArray[Any]
 _COMPLEX_STEP = 1e-30
 _N = len(BLADE_DOFS)
-#: Complex steps of q, q' and q'' in the 3 n rows of one batch (n blade coordinates):
-#: q in rows [0, n), q' in [n, 2 n), q'' in [2 n, 3 n).
-_STEP_Q, _STEP_RATE, _STEP_ACCELERATION = np.ascontiguousarray(
-    (1j * _COMPLEX_STEP * np.eye(3 * _N)).reshape(3 * _N, 3, _N).transpose(1, 0, 2)
-)
+#: The batch's rows: the rates and accelerations of q (in the order of
+#: :data:`~bearingless.rotor.STEP_DIRECTIONS`) ...
+_RATES = step_directions(STEP_DIRECTIONS[_N : 3 * _N])
+#: ... after the coordinates q themselves when the equilibrium does not carry their rows.
+_ALL = step_directions(STEP_DIRECTIONS[: 3 * _N])
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,28 +84,45 @@ def linearize_hub_fixed(rotor: RotorModel, eq: Equilibrium) -> LinearSystem:
     LinearSystem
         6x6 ``M, C, K`` in the rotating frame, coordinates ``(u, v, w, zeta, beta, theta)``.
     """
-    n = _N
-    loads = blade_loads(
-        rotor,
-        eq.q + _STEP_Q,
-        _STEP_RATE,
-        _STEP_ACCELERATION,
-        eq.control_input,
-        eq.inflow_ratio,
-    )
-    L = np.concatenate([loads.force, loads.moment], axis=1).imag / _COMPLEX_STEP
-    dL_dq, dL_dqd, dL_dqdd = L[:n].T, L[n : 2 * n].T, L[2 * n :].T
-    T = np.eye(n)
-    T[ROTATION, ROTATION] = loads.pose.H[n].real  # H at eq.q: row n perturbs a rate only
-    M = -T.T @ dL_dqdd
-    C = -T.T @ dL_dqd
-    K = T.T @ (eq.tip_stiffness @ T - dL_dq)
+    state = np.empty(len(STEP_DIRECTIONS) - 2 * _N)  # x = (q, c, lambda)
+    state[BLADE], state[CONTROL], state[INFLOW] = eq.q, eq.control_input, eq.inflow_ratio
+    dL_dq = _carried_derivatives(rotor, eq, state)
+    if dL_dq is None:
+        batch = StepBatch.allocate(rotor.kernel, _ALL, _COMPLEX_STEP)
+        batch.evaluate(state)
+        dL_dq = np.empty((_N, _N))
+        load_derivatives(batch.vectors, 0, _COMPLEX_STEP, dL_dq)
+        rate_row = _N
+    else:
+        batch = StepBatch.allocate(rotor.kernel, _RATES, _COMPLEX_STEP)
+        batch.evaluate(state)
+        rate_row = 0
+    M, C, K = np.empty((_N, _N)), np.empty((_N, _N)), np.empty((_N, _N))
+    K_tip = np.ascontiguousarray(eq.tip_stiffness, dtype=float)
+    linear_matrices(batch.vectors, batch.matrices, rate_row, dL_dq, K_tip, _COMPLEX_STEP, M, C, K)
     beta = rotor.cfg.flexbeam.damping_coefficient
     if beta > 0.0:  # beta = 0 leaves C as it was, bit for bit
+        T = np.eye(_N)
+        T[ROTATION, ROTATION] = batch.matrices[3, rate_row].real  # H at eq.q
         C = C + flexbeam_damping(beta, eq.tip_stiffness, T)
     return LinearSystem(
         M=M, C=C, K=K, dofs=BLADE_DOFS, frame="rotating", rotor_speed=rotor.blade.rotor_speed
     )
+
+
+def _carried_derivatives(rotor: RotorModel, eq: Equilibrium, state: Array) -> Array | None:
+    """Return the equilibrium's ``dL_b/dx`` (6, 8) if they are this model's at ``state``.
+
+    They are when the equilibrium was solved for the model (its ``key``) and its
+    :attr:`~Equilibrium.load_derivatives` were taken at ``state``, the equilibrium's own
+    ``(q, c, lambda)`` (a replaced ``q`` would leave them behind); else None.
+    """
+    carried = eq.load_derivatives
+    if carried is None or eq.key != rotor.key or carried.wrt_state.shape != (_N, state.size):
+        return None
+    if carried.state.tolist() != state.tolist():
+        return None
+    return np.ascontiguousarray(carried.wrt_state, dtype=float)
 
 
 def flexbeam_damping(beta: float, tip_stiffness: Array, T: Array) -> Array:

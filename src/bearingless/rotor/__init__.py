@@ -6,7 +6,8 @@ by its ``aero.airloads`` name: lift only, quasi-steady, Greenberg) and momentum 
 ``control`` the pitch-control systems I-IV (one class each, registered by its
 ``control.system`` name, made of torsional springs and links) and the lag damper,
 ``registry`` the one registration mechanism of both, ``inflow`` the inflow perturbation
-models, ``kernel`` the compiled blade loads and ``model`` the :class:`RotorModel` of one
+models, ``kernel`` the compiled blade loads (and their complex-step batch at rest in a
+hovering hub, :class:`StepBatch`) and ``model`` the :class:`RotorModel` of one
 configuration.
 """
 
@@ -74,6 +75,7 @@ from .inflow import (
     skewed_wake_matrix,
     wake_skew_angle,
 )
+from .kernel import STEP_DIRECTIONS, StepBatch, step_directions
 from .model import BladeLoads, RotorModel, blade_loads, blade_loads_reference
 
 __all__ = [
@@ -87,6 +89,7 @@ __all__ = [
     "MOTION_MODES",
     "PITT_PETERS_MASS",
     "ROTATION",
+    "STEP_DIRECTIONS",
     "TRANSLATION",
     "AirloadModel",
     "BladeLoads",
@@ -105,6 +108,7 @@ __all__ = [
     "PitchSpring",
     "QuasiSteadyAirloads",
     "RotorModel",
+    "StepBatch",
     "TorqueTube",
     "aerodynamic_loads",
     "airload_model",
@@ -134,5 +138,6 @@ __all__ = [
     "rotor_thrust",
     "section_angles_of_attack",
     "skewed_wake_matrix",
+    "step_directions",
     "wake_skew_angle",
 ]

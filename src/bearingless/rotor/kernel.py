@@ -38,6 +38,7 @@ airload models, only their coefficients.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,10 +47,10 @@ from numpy.typing import NDArray
 
 from ..jit import jit
 from .airloads import AirloadModel
-from .blade import BladeModel, HubMotion
+from .blade import BLADE_DOFS, BladeModel, HubMotion
 from .control import ControlModel
 
-__all__ = ["KernelConstants", "evaluate", "pack"]
+__all__ = ["STEP_DIRECTIONS", "KernelConstants", "StepBatch", "evaluate", "pack", "step_directions"]
 
 Array = NDArray[Any]
 Vec = tuple[Any, Any, Any]
@@ -89,6 +90,19 @@ VECTORS: tuple[str, ...] = (
 )
 #: Rows of the matrix output (pose).
 MATRICES: tuple[str, ...] = ("C_el", "C_hub_tip", "C_hub_blade", "H")
+#: What a row of a :class:`StepBatch` perturbs by its complex step, by index: the blade
+#: coordinates ``q``, their rates (``"u'"`` ...) and accelerations (``"u''"`` ...), the
+#: control input and the inflow ratio.
+STEP_DIRECTIONS: tuple[str, ...] = (
+    *BLADE_DOFS,
+    *(f"{name}'" for name in BLADE_DOFS),
+    *(f"{name}''" for name in BLADE_DOFS),
+    "control_input",
+    "inflow_ratio",
+)
+_N_Q = len(BLADE_DOFS)
+_STEP_RATE, _STEP_ACCELERATION = _N_Q, 2 * _N_Q
+_STEP_CONTROL, _STEP_INFLOW = 3 * _N_Q, 3 * _N_Q + 1
 
 
 @dataclass(frozen=True, slots=True)
@@ -307,6 +321,110 @@ def evaluate(
     if real:
         return vectors.real.copy(), matrices.real.copy(), angles.real.copy()
     return vectors, matrices, angles
+
+
+def step_directions(names: Sequence[str]) -> Array:
+    """Return the indices into :data:`STEP_DIRECTIONS` of ``names``, for :class:`StepBatch`.
+
+    Parameters
+    ----------
+    names
+        Entries of :data:`STEP_DIRECTIONS`, one per batch row.
+
+    Returns
+    -------
+    ndarray of int64, shape (n,)
+        Their indices.
+
+    Raises
+    ------
+    ValueError
+        Naming an entry that is not a direction.
+    """
+    unknown = [name for name in names if name not in STEP_DIRECTIONS]
+    if unknown:
+        raise ValueError(f"step directions {unknown}: expected entries of {STEP_DIRECTIONS}")
+    return np.array([STEP_DIRECTIONS.index(name) for name in names], dtype=np.int64)
+
+
+@dataclass(frozen=True, slots=True)
+class StepBatch:
+    r"""A complex-step batch of the blade loads at rest in a hub fixed in space.
+
+    Row ``k`` of :meth:`evaluate` is the blade at the state ``x = (q, c, lambda)`` with
+    :math:`\dot q = \ddot q = 0` (hover, :func:`evaluate` with ``hub=None``), the entry
+    ``STEP_DIRECTIONS[directions[k]]`` of :math:`(q, \dot q, \ddot q, c, \lambda)`
+    moved by the imaginary step ``1j step``: the imaginary part of the row is then
+    ``step`` times the loads' derivative in that direction, to round-off. The same
+    numbers as :func:`evaluate` of the same complex inputs (the same compiled rows),
+    without its per-call work: the equilibrium's Newton iterations and the linearization
+    call it with the same directions again and again.
+
+    The arrays are work space that each :meth:`evaluate` overwrites, laid out as the
+    output of :func:`evaluate` (:data:`VECTORS`, :data:`MATRICES`; ``angles`` at every
+    row of :attr:`KernelConstants.stations`, the lift stations ``constants.lifting``):
+    one batch per solve, never shared between threads.
+    """
+
+    constants: KernelConstants  #: the packed rotor model
+    directions: Array  #: (n,) int64 indices into :data:`STEP_DIRECTIONS`, one per row
+    step: float  #: the imaginary step [unit of each direction]
+    vectors: Array  #: (11, n, 3) complex128, rows :data:`VECTORS`
+    matrices: Array  #: (4, n, 3, 3) complex128, rows :data:`MATRICES`
+    angles: Array  #: (n, S) complex128 section angles of attack [rad]
+
+    @classmethod
+    def allocate(cls, constants: KernelConstants, directions: Array, step: float) -> StepBatch:
+        """Return a batch with its work arrays for ``directions`` (:func:`step_directions`).
+
+        Parameters
+        ----------
+        constants
+            The packed rotor model (:func:`pack`).
+        directions
+            Indices into :data:`STEP_DIRECTIONS`, int64, one per row.
+        step
+            The imaginary step (1e-30 for exact derivatives).
+
+        Returns
+        -------
+        StepBatch
+            Not yet evaluated.
+        """
+        n = directions.shape[0]
+        return cls(
+            constants=constants,
+            directions=directions,
+            step=step,
+            vectors=np.empty((len(VECTORS), n, 3), dtype=np.complex128),
+            matrices=np.empty((len(MATRICES), n, 3, 3), dtype=np.complex128),
+            angles=np.empty((n, constants.stations.shape[0]), dtype=np.complex128),
+        )
+
+    def evaluate(self, state: Array) -> None:
+        """Evaluate the rows at the state ``x = (q, c, lambda)`` into the work arrays.
+
+        Parameters
+        ----------
+        state
+            ``(u, v, w, zeta, beta, theta, c, lambda)``, float64, shape (8,) [m, rad,
+            rad or m, -].
+        """
+        c = self.constants
+        _step_rows(
+            state,
+            self.directions,
+            self.step,
+            c.blade,
+            c.springs,
+            c.links,
+            c.input_is_blade_pitch,
+            c.stations,
+            c.hover,
+            self.vectors,
+            self.matrices,
+            self.angles,
+        )
 
 
 @jit
@@ -643,3 +761,58 @@ def _blade_loads(
         _store(vectors[8, i], rdd)
         _store(vectors[9, i], omega_rel)
         _store(vectors[10, i], alpha_rel)
+
+
+@jit
+def _step_rows(
+    state: Array,
+    directions: Array,
+    step: float,
+    blade: Array,
+    springs: Array,
+    links: Array,
+    input_is_blade_pitch: bool,
+    stations: Array,
+    hover: Array,
+    vectors: Array,
+    matrices: Array,
+    angles: Array,
+) -> None:
+    """Fill the rows of a :class:`StepBatch` at ``state`` (:meth:`StepBatch.evaluate`)."""
+    n = directions.shape[0]
+    q = np.empty((n, _N_Q), dtype=np.complex128)
+    qd = np.zeros((n, _N_Q), dtype=np.complex128)
+    qdd = np.zeros((n, _N_Q), dtype=np.complex128)
+    u = np.zeros((n, 6), dtype=np.complex128)
+    h = 1j * step
+    for i in range(n):
+        for j in range(_N_Q):
+            q[i, j] = state[j]
+        u[i, 0] = state[_N_Q]
+        u[i, 1] = state[_N_Q + 1]
+        d = directions[i]
+        if d < _STEP_RATE:
+            q[i, d] += h
+        elif d < _STEP_ACCELERATION:
+            qd[i, d - _STEP_RATE] = h
+        elif d < _STEP_CONTROL:
+            qdd[i, d - _STEP_ACCELERATION] = h
+        elif d == _STEP_CONTROL:
+            u[i, 0] += h
+        else:
+            u[i, 1] += h
+    _blade_loads(
+        q,
+        qd,
+        qdd,
+        u,
+        hover,
+        blade,
+        springs,
+        links,
+        input_is_blade_pitch,
+        stations,
+        vectors,
+        matrices,
+        angles,
+    )
