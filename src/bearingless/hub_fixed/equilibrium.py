@@ -367,9 +367,9 @@ def _equations(rotor: RotorModel, target: Target) -> _Equations:
     Omega_0 = cfg.rotor.nominal_speed
     F0 = model.mass * model.radius * max(Omega**2, 1e-6 * Omega_0**2)
     F0 = max(F0, model.mass * model.gravity)
-    scale = np.ones(_N_UNKNOWNS)
-    scale[TRANSLATION] = F0
-    scale[ROTATION] = F0 * model.radius
+    scale = [1.0] * _N_UNKNOWNS  # a list: a few numpy calls on 8 numbers cost more
+    scale[TRANSLATION] = [F0] * 3
+    scale[ROTATION] = [F0 * model.radius] * 3
     if target.kind == "thrust":
         scale[TARGET_ROW] = F0 * model.blades
     EA = max(
@@ -386,7 +386,7 @@ def _equations(rotor: RotorModel, target: Target) -> _Equations:
         target=target,
         solve_inflow=solve_inflow,
         inflow_ratio=lam_fixed,
-        scale=scale[:n],
+        scale=np.array(scale[:n]),
         tol_flexbeam=tol_flexbeam,
         momentum_factor=momentum_factor,
     )
@@ -571,7 +571,7 @@ def _curvature(tangent: Array, neighbour: Equilibrium | None, target: Target) ->
     """
     if neighbour is not None:
         step = target.value - neighbour.target.value
-        if step != 0.0 and np.any(neighbour.tangent):
+        if step != 0.0 and neighbour.tangent.any():
             curvature: Array = (tangent - neighbour.tangent) / step
             return curvature
     return np.zeros(_N_UNKNOWNS)
@@ -579,7 +579,7 @@ def _curvature(tangent: Array, neighbour: Equilibrium | None, target: Target) ->
 
 def _state(eq: Equilibrium) -> Array:
     """Return the unknowns ``x = (q, c, lambda)`` of an equilibrium."""
-    return np.concatenate([eq.q, [eq.control_input, eq.inflow_ratio]])
+    return np.array([*eq.q.tolist(), eq.control_input, eq.inflow_ratio])
 
 
 def extrapolate(history: Sequence[Equilibrium], distances: ArrayLike) -> Equilibrium:

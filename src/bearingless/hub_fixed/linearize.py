@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..rotor import BLADE_DOFS, ROTATION, STEP_DIRECTIONS, StepBatch, step_directions
-from .equilibrium import BLADE, CONTROL, INFLOW, Equilibrium, RotorModel
+from .equilibrium import Equilibrium, RotorModel
 from .kernel import linear_matrices, load_derivatives
 
 __all__ = ["LinearSystem", "flexbeam_damping", "linearize_hub_fixed"]
@@ -84,8 +84,7 @@ def linearize_hub_fixed(rotor: RotorModel, eq: Equilibrium) -> LinearSystem:
     LinearSystem
         6x6 ``M, C, K`` in the rotating frame, coordinates ``(u, v, w, zeta, beta, theta)``.
     """
-    state = np.empty(len(STEP_DIRECTIONS) - 2 * _N)  # x = (q, c, lambda)
-    state[BLADE], state[CONTROL], state[INFLOW] = eq.q, eq.control_input, eq.inflow_ratio
+    state = np.array([*eq.q.tolist(), eq.control_input, eq.inflow_ratio])  # x = (q, c, lambda)
     dL_dq = _carried_derivatives(rotor, eq, state)
     if dL_dq is None:
         batch = StepBatch.allocate(rotor.kernel, _ALL, _COMPLEX_STEP)
