@@ -458,6 +458,60 @@ def _scale(s: Any, a: Vec) -> Vec:
 
 
 @jit
+def _rmul(s: float, z: Any) -> Any:
+    """Return ``s z`` for a real ``s`` and a complex ``z``, componentwise (:func:`_rscale`)."""
+    return complex(s * z.real, s * z.imag)
+
+
+@jit
+def _rdiv(z: Any, s: float) -> Any:
+    """Return ``z / s`` for a complex ``z`` and a real ``s``, componentwise.
+
+    numba's complex division (CPython's algorithm) by ``s + 0j`` divides each part of
+    ``z`` by ``s`` after adding ``0 * z``: the same numbers but the sign of a zero.
+    """
+    return complex(z.real / s, z.imag / s)
+
+
+@jit
+def _rscale(s: float, a: Vec) -> Vec:
+    """Return ``s a`` for a real ``s``.
+
+    Componentwise: the complex product with ``s + 0j`` adds the terms ``0 * a.imag`` and
+    ``0 * a.real``, which change nothing but the sign of a zero, at twice the cost.
+    """
+    return (
+        complex(s * a[0].real, s * a[0].imag),
+        complex(s * a[1].real, s * a[1].imag),
+        complex(s * a[2].real, s * a[2].imag),
+    )
+
+
+@jit
+def _mv_real(A: Array, v: Array) -> Vec:
+    """Return ``A v`` for a complex (3, 3) array ``A`` and a real 1-D array ``v`` of 3.
+
+    The sums of :func:`_mv` in the same order, each product real times complex (as
+    :func:`_rscale`).
+    """
+    x, y, z = v[0], v[1], v[2]
+    return (
+        complex(
+            A[0, 0].real * x + A[0, 1].real * y + A[0, 2].real * z,
+            A[0, 0].imag * x + A[0, 1].imag * y + A[0, 2].imag * z,
+        ),
+        complex(
+            A[1, 0].real * x + A[1, 1].real * y + A[1, 2].real * z,
+            A[1, 0].imag * x + A[1, 1].imag * y + A[1, 2].imag * z,
+        ),
+        complex(
+            A[2, 0].real * x + A[2, 1].real * y + A[2, 2].real * z,
+            A[2, 0].imag * x + A[2, 1].imag * y + A[2, 2].imag * z,
+        ),
+    )
+
+
+@jit
 def _mv(A: Array, v: Vec) -> Vec:
     """Return ``A v`` for a (3, 3) array ``A``."""
     return (
@@ -576,19 +630,19 @@ def _airloads(
     couple = zero  # about e1
     for g in range(stations.shape[0]):
         x = stations[g, 0]
-        e2 = _mv(C, _vec(stations[g, 1:4], zero))
-        e3 = _mv(C, _vec(stations[g, 4:7], zero))
+        e2 = _mv_real(C, stations[g, 1:4])
+        e3 = _mv_real(C, stations[g, 4:7])
         # aerodynamic center and three-quarter-chord point relative to P
-        r_ac = _add(_scale(x, e1), _scale(y_ac, e2))
-        r_34 = _sub(r_ac, _scale(0.5 * chord, e2))
+        r_ac = _add(_rscale(x, e1), _rscale(y_ac, e2))
+        r_34 = _sub(r_ac, _rscale(0.5 * chord, e2))
         # linear inflow at the three-quarter-chord point, measured from the shaft axis
-        lam_r = lam + (g1 * (tip[0] + r_34[0]) + g2 * (tip[1] + r_34[1])) / R
-        V = _scale(-1.0, _add(v_P, _cross(omega_B, r_34)))
-        V = (V[0], V[1], V[2] - lam_r * Omega * R)
+        lam_r = lam + _rdiv(g1 * (tip[0] + r_34[0]) + g2 * (tip[1] + r_34[1]), R)
+        V = _rscale(-1.0, _add(v_P, _cross(omega_B, r_34)))
+        V = (V[0], V[1], V[2] - _rmul(R, _rmul(Omega, lam_r)))
         UT = -_dot(V, e2)
         UP = -_dot(V, e3)
         W = np.sqrt(UT * UT + UP * UP)
-        q_c = 0.5 * rho * chord * W
+        q_c = _rmul(0.5 * rho * chord, W)
         lift = zero  # a drag-only station: no angle of attack needed
         w_lift, w_drag = stations[g, 7], stations[g, 8]
         if w_lift != 0.0:
@@ -600,10 +654,10 @@ def _airloads(
             else:
                 alpha = zero
             angles[g] = alpha
-            lift = (q_c * a * alpha) * w_lift
+            lift = _rmul(w_lift, _rmul(a, q_c) * alpha)
             if circulatory_couple:
-                couple = couple + (cm * (W * W) - kq * UT * omega_1) * w_lift
-        drag = (q_c * cd0) * w_drag
+                couple = couple + _rmul(w_lift, _rmul(cm, W * W) - _rmul(kq, UT) * omega_1)
+        drag = _rmul(w_drag, _rmul(cd0, q_c))
         c2 = -UP * lift - UT * drag
         c3 = UT * lift - UP * drag
         f = _add(_scale(c2, e2), _scale(c3, e3))
@@ -611,13 +665,13 @@ def _airloads(
         M = _add(M, _cross(r_ac, f))
         if noncirculatory and w_drag != 0.0:
             omega_2, omega_3 = _dot(omega_B, e2), _dot(omega_B, e3)
-            V_m1 = _dot(V, e1) + 0.25 * chord * omega_3
-            a_m3 = _dot(a_P, e3) + y_m * alpha_1 - x * _dot(alpha_B, e2)
-            a_m3 = a_m3 + omega_3 * (x * omega_1 + y_m * omega_2)
-            f_nc = (km * (V_m1 * omega_2 + UT * omega_1 - a_m3)) * w_drag
+            V_m1 = _dot(V, e1) + _rmul(0.25 * chord, omega_3)
+            a_m3 = _dot(a_P, e3) + _rmul(y_m, alpha_1) - _rmul(x, _dot(alpha_B, e2))
+            a_m3 = a_m3 + omega_3 * (_rmul(x, omega_1) + _rmul(y_m, omega_2))
+            f_nc = _rmul(w_drag, _rmul(km, V_m1 * omega_2 + UT * omega_1 - a_m3))
             F = _add(F, _scale(f_nc, e3))
-            M = _add(M, _scale(f_nc, _sub(_scale(y_m, e1), _scale(x, e2))))
-            couple = couple - (kI * alpha_1) * w_drag
+            M = _add(M, _scale(f_nc, _sub(_rscale(y_m, e1), _rscale(x, e2))))
+            couple = couple - _rmul(w_drag, _rmul(kI, alpha_1))
     if circulatory_couple or noncirculatory:
         M = _add(M, _scale(couple, e1))
     return F, M
@@ -661,7 +715,7 @@ def _blade_loads(
     C_tip_blade = np.empty((3, 3), dtype=q.dtype)
     Cr = np.empty((3, 3), dtype=q.dtype)
     m = blade[_MASS]
-    first_moment = _vec(blade[_FIRST_MOMENT : _FIRST_MOMENT + 3], zero)
+    first_moment = blade[_FIRST_MOMENT : _FIRST_MOMENT + 3]
     tip0 = _vec(blade[_TIP0 : _TIP0 + 3], zero)
     zb, bb = blade[_BLADE_ANGLES], blade[_BLADE_ANGLES + 1]
     czb, szb = zero + np.cos(zb), zero + np.sin(zb)
@@ -709,17 +763,17 @@ def _blade_loads(
         gravity = (hub_i[12], hub_i[13], hub_i[14])
         v_P = _add(_add(v_h, _cross(w_h, r)), rd)
         a_P = _add(_add(a_h, _cross(al_h, r)), _cross(w_h, _cross(w_h, r)))
-        a_P = _add(_add(a_P, _scale(2.0, _cross(w_h, rd))), rdd)
+        a_P = _add(_add(a_P, _rscale(2.0, _cross(w_h, rd))), rdd)
         omega_B = _add(w_h, omega_rel)
         alpha_B = _add(_add(al_h, alpha_rel), _cross(w_h, omega_rel))
         # inertia and gravity (blade.inertia_gravity_loads), J = C J_P C^T
-        S = _mv(C, first_moment)
+        S = _mv_real(C, first_moment)
         J_alpha = _mv(C, _mv(JP, _mtv(C, alpha_B)))
         J_omega = _mv(C, _mv(JP, _mtv(C, omega_B)))
-        F_in = _add(_add(_scale(m, a_P), _cross(alpha_B, S)), _cross(omega_B, _cross(omega_B, S)))
-        F_in = _add(_scale(-1.0, F_in), _scale(m, gravity))
+        F_in = _add(_add(_rscale(m, a_P), _cross(alpha_B, S)), _cross(omega_B, _cross(omega_B, S)))
+        F_in = _add(_rscale(-1.0, F_in), _rscale(m, gravity))
         M_in = _add(_add(_cross(S, a_P), J_alpha), _cross(omega_B, J_omega))
-        M_in = _add(_scale(-1.0, M_in), _cross(S, gravity))
+        M_in = _add(_rscale(-1.0, M_in), _cross(S, gravity))
         # aerodynamics (airloads.aerodynamic_loads); none in vacuum, where the
         # sections' angles of attack are still those of the kinematics
         F_a, M_a = _airloads(
