@@ -38,6 +38,7 @@ airload models, only their coefficients.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,10 +47,10 @@ from numpy.typing import NDArray
 
 from ..jit import jit
 from .airloads import AirloadModel
-from .blade import BladeModel, HubMotion
+from .blade import BLADE_DOFS, BladeModel, HubMotion
 from .control import ControlModel
 
-__all__ = ["KernelConstants", "evaluate", "pack"]
+__all__ = ["STEP_DIRECTIONS", "KernelConstants", "StepBatch", "evaluate", "pack", "step_directions"]
 
 Array = NDArray[Any]
 Vec = tuple[Any, Any, Any]
@@ -89,6 +90,19 @@ VECTORS: tuple[str, ...] = (
 )
 #: Rows of the matrix output (pose).
 MATRICES: tuple[str, ...] = ("C_el", "C_hub_tip", "C_hub_blade", "H")
+#: What a row of a :class:`StepBatch` perturbs by its complex step, by index: the blade
+#: coordinates ``q``, their rates (``"u'"`` ...) and accelerations (``"u''"`` ...), the
+#: control input and the inflow ratio.
+STEP_DIRECTIONS: tuple[str, ...] = (
+    *BLADE_DOFS,
+    *(f"{name}'" for name in BLADE_DOFS),
+    *(f"{name}''" for name in BLADE_DOFS),
+    "control_input",
+    "inflow_ratio",
+)
+_N_Q = len(BLADE_DOFS)
+_STEP_RATE, _STEP_ACCELERATION = _N_Q, 2 * _N_Q
+_STEP_CONTROL, _STEP_INFLOW = 3 * _N_Q, 3 * _N_Q + 1
 
 
 @dataclass(frozen=True, slots=True)
@@ -309,6 +323,110 @@ def evaluate(
     return vectors, matrices, angles
 
 
+def step_directions(names: Sequence[str]) -> Array:
+    """Return the indices into :data:`STEP_DIRECTIONS` of ``names``, for :class:`StepBatch`.
+
+    Parameters
+    ----------
+    names
+        Entries of :data:`STEP_DIRECTIONS`, one per batch row.
+
+    Returns
+    -------
+    ndarray of int64, shape (n,)
+        Their indices.
+
+    Raises
+    ------
+    ValueError
+        Naming an entry that is not a direction.
+    """
+    unknown = [name for name in names if name not in STEP_DIRECTIONS]
+    if unknown:
+        raise ValueError(f"step directions {unknown}: expected entries of {STEP_DIRECTIONS}")
+    return np.array([STEP_DIRECTIONS.index(name) for name in names], dtype=np.int64)
+
+
+@dataclass(frozen=True, slots=True)
+class StepBatch:
+    r"""A complex-step batch of the blade loads at rest in a hub fixed in space.
+
+    Row ``k`` of :meth:`evaluate` is the blade at the state ``x = (q, c, lambda)`` with
+    :math:`\dot q = \ddot q = 0` (hover, :func:`evaluate` with ``hub=None``), the entry
+    ``STEP_DIRECTIONS[directions[k]]`` of :math:`(q, \dot q, \ddot q, c, \lambda)`
+    moved by the imaginary step ``1j step``: the imaginary part of the row is then
+    ``step`` times the loads' derivative in that direction, to round-off. The same
+    numbers as :func:`evaluate` of the same complex inputs (the same compiled rows),
+    without its per-call work: the equilibrium's Newton iterations and the linearization
+    call it with the same directions again and again.
+
+    The arrays are work space that each :meth:`evaluate` overwrites, laid out as the
+    output of :func:`evaluate` (:data:`VECTORS`, :data:`MATRICES`; ``angles`` at every
+    row of :attr:`KernelConstants.stations`, the lift stations ``constants.lifting``):
+    one batch per solve, never shared between threads.
+    """
+
+    constants: KernelConstants  #: the packed rotor model
+    directions: Array  #: (n,) int64 indices into :data:`STEP_DIRECTIONS`, one per row
+    step: float  #: the imaginary step [unit of each direction]
+    vectors: Array  #: (11, n, 3) complex128, rows :data:`VECTORS`
+    matrices: Array  #: (4, n, 3, 3) complex128, rows :data:`MATRICES`
+    angles: Array  #: (n, S) complex128 section angles of attack [rad]
+
+    @classmethod
+    def allocate(cls, constants: KernelConstants, directions: Array, step: float) -> StepBatch:
+        """Return a batch with its work arrays for ``directions`` (:func:`step_directions`).
+
+        Parameters
+        ----------
+        constants
+            The packed rotor model (:func:`pack`).
+        directions
+            Indices into :data:`STEP_DIRECTIONS`, int64, one per row.
+        step
+            The imaginary step (1e-30 for exact derivatives).
+
+        Returns
+        -------
+        StepBatch
+            Not yet evaluated.
+        """
+        n = directions.shape[0]
+        return cls(
+            constants=constants,
+            directions=directions,
+            step=step,
+            vectors=np.empty((len(VECTORS), n, 3), dtype=np.complex128),
+            matrices=np.empty((len(MATRICES), n, 3, 3), dtype=np.complex128),
+            angles=np.empty((n, constants.stations.shape[0]), dtype=np.complex128),
+        )
+
+    def evaluate(self, state: Array) -> None:
+        """Evaluate the rows at the state ``x = (q, c, lambda)`` into the work arrays.
+
+        Parameters
+        ----------
+        state
+            ``(u, v, w, zeta, beta, theta, c, lambda)``, float64, shape (8,) [m, rad,
+            rad or m, -].
+        """
+        c = self.constants
+        _step_rows(
+            state,
+            self.directions,
+            self.step,
+            c.blade,
+            c.springs,
+            c.links,
+            c.input_is_blade_pitch,
+            c.stations,
+            c.hover,
+            self.vectors,
+            self.matrices,
+            self.angles,
+        )
+
+
 @jit
 def _cross(a: Vec, b: Vec) -> Vec:
     """Return ``a x b``."""
@@ -337,6 +455,60 @@ def _sub(a: Vec, b: Vec) -> Vec:
 def _scale(s: Any, a: Vec) -> Vec:
     """Return ``s a``."""
     return (s * a[0], s * a[1], s * a[2])
+
+
+@jit
+def _rmul(s: float, z: Any) -> Any:
+    """Return ``s z`` for a real ``s`` and a complex ``z``, componentwise (:func:`_rscale`)."""
+    return complex(s * z.real, s * z.imag)
+
+
+@jit
+def _rdiv(z: Any, s: float) -> Any:
+    """Return ``z / s`` for a complex ``z`` and a real ``s``, componentwise.
+
+    numba's complex division (CPython's algorithm) by ``s + 0j`` divides each part of
+    ``z`` by ``s`` after adding ``0 * z``: the same numbers but the sign of a zero.
+    """
+    return complex(z.real / s, z.imag / s)
+
+
+@jit
+def _rscale(s: float, a: Vec) -> Vec:
+    """Return ``s a`` for a real ``s``.
+
+    Componentwise: the complex product with ``s + 0j`` adds the terms ``0 * a.imag`` and
+    ``0 * a.real``, which change nothing but the sign of a zero, at twice the cost.
+    """
+    return (
+        complex(s * a[0].real, s * a[0].imag),
+        complex(s * a[1].real, s * a[1].imag),
+        complex(s * a[2].real, s * a[2].imag),
+    )
+
+
+@jit
+def _mv_real(A: Array, v: Array) -> Vec:
+    """Return ``A v`` for a complex (3, 3) array ``A`` and a real 1-D array ``v`` of 3.
+
+    The sums of :func:`_mv` in the same order, each product real times complex (as
+    :func:`_rscale`).
+    """
+    x, y, z = v[0], v[1], v[2]
+    return (
+        complex(
+            A[0, 0].real * x + A[0, 1].real * y + A[0, 2].real * z,
+            A[0, 0].imag * x + A[0, 1].imag * y + A[0, 2].imag * z,
+        ),
+        complex(
+            A[1, 0].real * x + A[1, 1].real * y + A[1, 2].real * z,
+            A[1, 0].imag * x + A[1, 1].imag * y + A[1, 2].imag * z,
+        ),
+        complex(
+            A[2, 0].real * x + A[2, 1].real * y + A[2, 2].real * z,
+            A[2, 0].imag * x + A[2, 1].imag * y + A[2, 2].imag * z,
+        ),
+    )
 
 
 @jit
@@ -458,19 +630,19 @@ def _airloads(
     couple = zero  # about e1
     for g in range(stations.shape[0]):
         x = stations[g, 0]
-        e2 = _mv(C, _vec(stations[g, 1:4], zero))
-        e3 = _mv(C, _vec(stations[g, 4:7], zero))
+        e2 = _mv_real(C, stations[g, 1:4])
+        e3 = _mv_real(C, stations[g, 4:7])
         # aerodynamic center and three-quarter-chord point relative to P
-        r_ac = _add(_scale(x, e1), _scale(y_ac, e2))
-        r_34 = _sub(r_ac, _scale(0.5 * chord, e2))
+        r_ac = _add(_rscale(x, e1), _rscale(y_ac, e2))
+        r_34 = _sub(r_ac, _rscale(0.5 * chord, e2))
         # linear inflow at the three-quarter-chord point, measured from the shaft axis
-        lam_r = lam + (g1 * (tip[0] + r_34[0]) + g2 * (tip[1] + r_34[1])) / R
-        V = _scale(-1.0, _add(v_P, _cross(omega_B, r_34)))
-        V = (V[0], V[1], V[2] - lam_r * Omega * R)
+        lam_r = lam + _rdiv(g1 * (tip[0] + r_34[0]) + g2 * (tip[1] + r_34[1]), R)
+        V = _rscale(-1.0, _add(v_P, _cross(omega_B, r_34)))
+        V = (V[0], V[1], V[2] - _rmul(R, _rmul(Omega, lam_r)))
         UT = -_dot(V, e2)
         UP = -_dot(V, e3)
         W = np.sqrt(UT * UT + UP * UP)
-        q_c = 0.5 * rho * chord * W
+        q_c = _rmul(0.5 * rho * chord, W)
         lift = zero  # a drag-only station: no angle of attack needed
         w_lift, w_drag = stations[g, 7], stations[g, 8]
         if w_lift != 0.0:
@@ -482,10 +654,10 @@ def _airloads(
             else:
                 alpha = zero
             angles[g] = alpha
-            lift = (q_c * a * alpha) * w_lift
+            lift = _rmul(w_lift, _rmul(a, q_c) * alpha)
             if circulatory_couple:
-                couple = couple + (cm * (W * W) - kq * UT * omega_1) * w_lift
-        drag = (q_c * cd0) * w_drag
+                couple = couple + _rmul(w_lift, _rmul(cm, W * W) - _rmul(kq, UT) * omega_1)
+        drag = _rmul(w_drag, _rmul(cd0, q_c))
         c2 = -UP * lift - UT * drag
         c3 = UT * lift - UP * drag
         f = _add(_scale(c2, e2), _scale(c3, e3))
@@ -493,13 +665,13 @@ def _airloads(
         M = _add(M, _cross(r_ac, f))
         if noncirculatory and w_drag != 0.0:
             omega_2, omega_3 = _dot(omega_B, e2), _dot(omega_B, e3)
-            V_m1 = _dot(V, e1) + 0.25 * chord * omega_3
-            a_m3 = _dot(a_P, e3) + y_m * alpha_1 - x * _dot(alpha_B, e2)
-            a_m3 = a_m3 + omega_3 * (x * omega_1 + y_m * omega_2)
-            f_nc = (km * (V_m1 * omega_2 + UT * omega_1 - a_m3)) * w_drag
+            V_m1 = _dot(V, e1) + _rmul(0.25 * chord, omega_3)
+            a_m3 = _dot(a_P, e3) + _rmul(y_m, alpha_1) - _rmul(x, _dot(alpha_B, e2))
+            a_m3 = a_m3 + omega_3 * (_rmul(x, omega_1) + _rmul(y_m, omega_2))
+            f_nc = _rmul(w_drag, _rmul(km, V_m1 * omega_2 + UT * omega_1 - a_m3))
             F = _add(F, _scale(f_nc, e3))
-            M = _add(M, _scale(f_nc, _sub(_scale(y_m, e1), _scale(x, e2))))
-            couple = couple - (kI * alpha_1) * w_drag
+            M = _add(M, _scale(f_nc, _sub(_rscale(y_m, e1), _rscale(x, e2))))
+            couple = couple - _rmul(w_drag, _rmul(kI, alpha_1))
     if circulatory_couple or noncirculatory:
         M = _add(M, _scale(couple, e1))
     return F, M
@@ -543,7 +715,7 @@ def _blade_loads(
     C_tip_blade = np.empty((3, 3), dtype=q.dtype)
     Cr = np.empty((3, 3), dtype=q.dtype)
     m = blade[_MASS]
-    first_moment = _vec(blade[_FIRST_MOMENT : _FIRST_MOMENT + 3], zero)
+    first_moment = blade[_FIRST_MOMENT : _FIRST_MOMENT + 3]
     tip0 = _vec(blade[_TIP0 : _TIP0 + 3], zero)
     zb, bb = blade[_BLADE_ANGLES], blade[_BLADE_ANGLES + 1]
     czb, szb = zero + np.cos(zb), zero + np.sin(zb)
@@ -591,17 +763,17 @@ def _blade_loads(
         gravity = (hub_i[12], hub_i[13], hub_i[14])
         v_P = _add(_add(v_h, _cross(w_h, r)), rd)
         a_P = _add(_add(a_h, _cross(al_h, r)), _cross(w_h, _cross(w_h, r)))
-        a_P = _add(_add(a_P, _scale(2.0, _cross(w_h, rd))), rdd)
+        a_P = _add(_add(a_P, _rscale(2.0, _cross(w_h, rd))), rdd)
         omega_B = _add(w_h, omega_rel)
         alpha_B = _add(_add(al_h, alpha_rel), _cross(w_h, omega_rel))
         # inertia and gravity (blade.inertia_gravity_loads), J = C J_P C^T
-        S = _mv(C, first_moment)
+        S = _mv_real(C, first_moment)
         J_alpha = _mv(C, _mv(JP, _mtv(C, alpha_B)))
         J_omega = _mv(C, _mv(JP, _mtv(C, omega_B)))
-        F_in = _add(_add(_scale(m, a_P), _cross(alpha_B, S)), _cross(omega_B, _cross(omega_B, S)))
-        F_in = _add(_scale(-1.0, F_in), _scale(m, gravity))
+        F_in = _add(_add(_rscale(m, a_P), _cross(alpha_B, S)), _cross(omega_B, _cross(omega_B, S)))
+        F_in = _add(_rscale(-1.0, F_in), _rscale(m, gravity))
         M_in = _add(_add(_cross(S, a_P), J_alpha), _cross(omega_B, J_omega))
-        M_in = _add(_scale(-1.0, M_in), _cross(S, gravity))
+        M_in = _add(_rscale(-1.0, M_in), _cross(S, gravity))
         # aerodynamics (airloads.aerodynamic_loads); none in vacuum, where the
         # sections' angles of attack are still those of the kinematics
         F_a, M_a = _airloads(
@@ -643,3 +815,58 @@ def _blade_loads(
         _store(vectors[8, i], rdd)
         _store(vectors[9, i], omega_rel)
         _store(vectors[10, i], alpha_rel)
+
+
+@jit
+def _step_rows(
+    state: Array,
+    directions: Array,
+    step: float,
+    blade: Array,
+    springs: Array,
+    links: Array,
+    input_is_blade_pitch: bool,
+    stations: Array,
+    hover: Array,
+    vectors: Array,
+    matrices: Array,
+    angles: Array,
+) -> None:
+    """Fill the rows of a :class:`StepBatch` at ``state`` (:meth:`StepBatch.evaluate`)."""
+    n = directions.shape[0]
+    q = np.empty((n, _N_Q), dtype=np.complex128)
+    qd = np.zeros((n, _N_Q), dtype=np.complex128)
+    qdd = np.zeros((n, _N_Q), dtype=np.complex128)
+    u = np.zeros((n, 6), dtype=np.complex128)
+    h = 1j * step
+    for i in range(n):
+        for j in range(_N_Q):
+            q[i, j] = state[j]
+        u[i, 0] = state[_N_Q]
+        u[i, 1] = state[_N_Q + 1]
+        d = directions[i]
+        if d < _STEP_RATE:
+            q[i, d] += h
+        elif d < _STEP_ACCELERATION:
+            qd[i, d - _STEP_RATE] = h
+        elif d < _STEP_CONTROL:
+            qdd[i, d - _STEP_ACCELERATION] = h
+        elif d == _STEP_CONTROL:
+            u[i, 0] += h
+        else:
+            u[i, 1] += h
+    _blade_loads(
+        q,
+        qd,
+        qdd,
+        u,
+        hover,
+        blade,
+        springs,
+        links,
+        input_is_blade_pitch,
+        stations,
+        vectors,
+        matrices,
+        angles,
+    )
