@@ -147,7 +147,7 @@ def breakdown(preset: str, repeat: int) -> None:
         (run, "analyze", "analyze (the point)"),
         (analysis, "solve_equilibrium", "  equilibrium"),
         (equilibrium, "solve_tip_pose", "    flexbeam pose solves"),
-        (equilibrium, "blade_loads", "    blade loads (compiled)"),
+        (equilibrium.StepBatch, "evaluate", "    blade-load batches (+ linearization)"),
         (analysis, "linearize_hub_fixed", "  linearization"),
         (analysis, "hub_fixed_modes", "  modes (eigen-analysis, labels)"),
         (analysis, "blade_loading", "  blade loading (stall check)"),
