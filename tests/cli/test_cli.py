@@ -550,7 +550,7 @@ def test_a_first_run_says_that_the_kernels_compile(capsys: Any, monkeypatch: Any
     status, _, err = run(capsys, "flexbeam", "nominal")
     assert status == 0
     assert err.startswith(
-        "bearingless: compiling the numerical kernels (first run, about 30 s; cached afterwards)"
+        "bearingless: compiling the numerical kernels (first run, about 45 s; cached afterwards)"
     )
 
 

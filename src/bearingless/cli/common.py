@@ -107,7 +107,7 @@ def _check_writable(path: Path | None) -> None:
 
 
 #: What the first run's compilation takes, measured (README.md, docs/performance.md).
-COMPILE_SECONDS = "about 30 s"
+COMPILE_SECONDS = "about 45 s"
 
 
 def _terminal() -> bool:
