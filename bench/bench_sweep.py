@@ -376,8 +376,8 @@ def slope_in_process(preset: str, vary: str, repeat: int) -> None:
             for k in range(repeat + 1):  # the first round warms the caches, not counted
                 for n in (31, 241):
                     argv = [preset, "--vary", f"{vary}:{n}"]
-                    if fmt:
-                        argv += ["--out", os.path.join(where, f"s{n}{fmt}"), "--force"]
+                    if fmt:  # a new file each time: an existing one is read first
+                        argv += ["--out", os.path.join(where, f"s{n}-{k}{fmt}")]
                     t = run(argv)
                     if k:
                         best[n] = min(best[n], t)
