@@ -235,32 +235,13 @@ def _rhs(
     ``P`` (3, nd) holds the force direction ``dF`` of each row of ``Y``; ``iEA, iGJ,
     iEIf, iEIl`` are the compliances ``1/EA`` [1/N] and ``1/EI`` [1/(N m^2)].
     """
+    k0, k1, k2, ext = _rhs_state(y, F, iEA, iGJ, iEIf, iEIl, f)
     c00, c01, c02 = y[3], y[4], y[5]
     c10, c11, c12 = y[6], y[7], y[8]
     c20, c21, c22 = y[9], y[10], y[11]
     m0, m1, m2 = y[12], y[13], y[14]
     F0, F1, F2 = F[0], F[1], F[2]
-    # material curvature k = D^-1 C^T m
-    k0 = (c00 * m0 + c10 * m1 + c20 * m2) * iGJ
-    k1 = (c01 * m0 + c11 * m1 + c21 * m2) * iEIf
-    k2 = (c02 * m0 + c12 * m1 + c22 * m2) * iEIl
-    ext = 1.0 + (F0 * c00 + F1 * c10 + F2 * c20) * iEA
-    t0, t1, t2 = c00 * ext, c10 * ext, c20 * ext
-    f[0], f[1], f[2] = t0, t1, t2
-    # C' = C [k]x, column by column: C (k x e_b)
-    f[3] = c01 * k2 - c02 * k1
-    f[4] = -c00 * k2 + c02 * k0
-    f[5] = c00 * k1 - c01 * k0
-    f[6] = c11 * k2 - c12 * k1
-    f[7] = -c10 * k2 + c12 * k0
-    f[8] = c10 * k1 - c11 * k0
-    f[9] = c21 * k2 - c22 * k1
-    f[10] = -c20 * k2 + c22 * k0
-    f[11] = c20 * k1 - c21 * k0
-    # m' = F x r'
-    f[12] = F1 * t2 - F2 * t1
-    f[13] = F2 * t0 - F0 * t2
-    f[14] = F0 * t1 - F1 * t0
+    t0, t1, t2 = f[0], f[1], f[2]
     for j in range(Y.shape[0]):
         dF0, dF1, dF2 = P[0, j], P[1, j], P[2, j]
         d00, d01, d02 = Y[j, 3], Y[j, 4], Y[j, 5]
@@ -365,19 +346,25 @@ def stage_compliances(
 @jit
 def _rhs_state(
     y: FloatArray, F: FloatArray, iEA: float, iGJ: float, iEIf: float, iEIl: float, f: FloatArray
-) -> None:
-    """Evaluate ``f = y'`` alone: the first part of :func:`_rhs`, the same operations."""
+) -> tuple[float, float, float, float]:
+    """Evaluate ``f = y'`` alone; return the material curvature ``k`` and ``1 + N/EA``.
+
+    ``iEA, iGJ, iEIf, iEIl`` are the compliances ``1/EA`` [1/N] and ``1/EI`` [1/(N m^2)].
+    The state part of :func:`_rhs`, which calls it and differentiates from its results.
+    """
     c00, c01, c02 = y[3], y[4], y[5]
     c10, c11, c12 = y[6], y[7], y[8]
     c20, c21, c22 = y[9], y[10], y[11]
     m0, m1, m2 = y[12], y[13], y[14]
     F0, F1, F2 = F[0], F[1], F[2]
+    # material curvature k = D^-1 C^T m
     k0 = (c00 * m0 + c10 * m1 + c20 * m2) * iGJ
     k1 = (c01 * m0 + c11 * m1 + c21 * m2) * iEIf
     k2 = (c02 * m0 + c12 * m1 + c22 * m2) * iEIl
     ext = 1.0 + (F0 * c00 + F1 * c10 + F2 * c20) * iEA
     t0, t1, t2 = c00 * ext, c10 * ext, c20 * ext
     f[0], f[1], f[2] = t0, t1, t2
+    # C' = C [k]x, column by column: C (k x e_b)
     f[3] = c01 * k2 - c02 * k1
     f[4] = -c00 * k2 + c02 * k0
     f[5] = c00 * k1 - c01 * k0
@@ -387,9 +374,11 @@ def _rhs_state(
     f[9] = c21 * k2 - c22 * k1
     f[10] = -c20 * k2 + c22 * k0
     f[11] = c20 * k1 - c21 * k0
+    # m' = F x r'
     f[12] = F1 * t2 - F2 * t1
     f[13] = F2 * t0 - F0 * t2
     f[14] = F0 * t1 - F1 * t0
+    return k0, k1, k2, ext
 
 
 @jit
