@@ -1,4 +1,9 @@
-"""The compile policy of the package's numba kernels (flexbeam and blade loads).
+"""The compile policy of the package's numba kernels.
+
+They are in ``flexbeam/kernel.py`` (the integrator, the shooting systems, the warm pose
+solve), ``rotor/kernel.py`` (the blade loads), ``hub_fixed/kernel.py`` (the equilibrium's
+Newton assembly and the linear matrices), ``rotor/blade.py`` (the motion energies) and
+``linear/modes.py`` (the normalization and the motion shares of modes).
 
 Every kernel is compiled ahead of its first call, cached on disk (so a second process
 starts in a fraction of a second), without the GIL (so the threads of a sweep can run
@@ -28,7 +33,8 @@ def jit(fn: _Fn) -> _Fn:
     Parameters
     ----------
     fn
-        A function of float64 arrays and scalars only (numba's nopython mode).
+        A function of numpy arrays (float64, complex128, int64, bool) and scalars only
+        (numba's nopython mode).
 
     Returns
     -------
