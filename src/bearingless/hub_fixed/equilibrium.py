@@ -181,6 +181,11 @@ class Equilibrium:
     load_derivatives: LoadDerivatives | None = None
 
     @property
+    def state(self) -> Array:
+        """The unknowns ``x = (q, c, lambda)`` [m, rad, rad or m, -], a new array (8,)."""
+        return np.array([*self.q.tolist(), self.control_input, self.inflow_ratio])
+
+    @property
     def tip_rotation(self) -> Array:
         """Elastic tip rotation ``C_el`` in hub components [-]."""
         return rotation_from_angles(*self.q[ROTATION])
@@ -416,7 +421,7 @@ def _starting_point(
         x = _initial_guess(equations.rotor, equations.target)
         flexbeam_start: FlexbeamSolution | None = None
     else:
-        x = _state(guess)
+        x = guess.state
         flexbeam_start = guess.flexbeam
         if neighbour is not None:
             x += _predictor(neighbour, equations.target, equations.inflow_ratio)
@@ -577,11 +582,6 @@ def _curvature(tangent: Array, neighbour: Equilibrium | None, target: Target) ->
     return np.zeros(_N_UNKNOWNS)
 
 
-def _state(eq: Equilibrium) -> Array:
-    """Return the unknowns ``x = (q, c, lambda)`` of an equilibrium."""
-    return np.array([*eq.q.tolist(), eq.control_input, eq.inflow_ratio])
-
-
 def extrapolate(history: Sequence[Equilibrium], distances: ArrayLike) -> Equilibrium:
     r"""Return the predicted start of the next point of a sweep line from the points before.
 
@@ -620,9 +620,7 @@ def extrapolate(history: Sequence[Equilibrium], distances: ArrayLike) -> Equilib
         raise ValueError(f"extrapolate: 1 to 3 equilibria and as many distances, not {n}")
     if not (s[0] > 0.0 and all(b > a for a, b in itertools.pairwise(s)) and math.isfinite(s[-1])):
         raise ValueError(f"extrapolate: distances {s} must increase from above 0")
-    states = np.empty((n, _N_UNKNOWNS))
-    for row, e in zip(states, history, strict=True):
-        row[BLADE], row[CONTROL], row[INFLOW] = e.q, e.control_input, e.inflow_ratio
+    states = np.array([e.state for e in history])
     weights = [math.prod(s[j] / (s[j] - s[i]) for j in range(n) if j != i) for i in range(n)]
     change = np.asarray(weights) @ states - states[0]
     x = states[0] + _limit_rotation(change) * change

@@ -84,7 +84,7 @@ def linearize_hub_fixed(rotor: RotorModel, eq: Equilibrium) -> LinearSystem:
     LinearSystem
         6x6 ``M, C, K`` in the rotating frame, coordinates ``(u, v, w, zeta, beta, theta)``.
     """
-    state = np.array([*eq.q.tolist(), eq.control_input, eq.inflow_ratio])  # x = (q, c, lambda)
+    state = eq.state
     dL_dq = _carried_derivatives(rotor, eq, state)
     if dL_dq is None:
         batch = StepBatch.allocate(rotor.kernel, _ALL, _COMPLEX_STEP)
