@@ -10,15 +10,17 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .kernel import ROTATION_TOL, ROTATION_TOL_DIAGONAL
 from .solution import FlexbeamSolution
 
 __all__ = ["check_guess", "fmt", "rotation_matrix", "vec3"]
 
 Array = NDArray[np.float64]
 
-#: Accepted departure from orthonormality of a rotation, |C^T C - I| (as np.allclose).
+#: Accepted departure from orthonormality of a rotation, |C^T C - I| (as np.allclose;
+#: the compiled warm pose solve checks the same, kernel._warm_arguments_fit).
 _EYE3 = np.eye(3)
-_ORTHONORMAL = 1e-9 + 1e-5 * _EYE3
+_ORTHONORMAL = ROTATION_TOL + ROTATION_TOL_DIAGONAL * _EYE3
 
 
 def vec3(name: str, value: ArrayLike, unit: str) -> Array:

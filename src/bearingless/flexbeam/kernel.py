@@ -67,6 +67,8 @@ __all__ = [
     "RK4",
     "RK6",
     "RK8",
+    "ROTATION_TOL",
+    "ROTATION_TOL_DIAGONAL",
     "apply_step",
     "assemble",
     "integrate",
@@ -1077,6 +1079,10 @@ def apply_step(
 #: not apply (arguments to be checked, a guess of other built-in angles, a non-finite
 #: start, several shooting segments): the caller takes the general path.
 CONVERGED, MAX_ITER, DIVERGED, NOT_WARM = 0, 1, 2, 3
+#: A rotation matrix ``C`` of the arguments has ``|C^T C - I|`` at most ``ROTATION_TOL``
+#: off its diagonal and ``ROTATION_TOL + ROTATION_TOL_DIAGONAL`` on it
+#: (``arguments.rotation_matrix``, :func:`_warm_arguments_fit`).
+ROTATION_TOL, ROTATION_TOL_DIAGONAL = 1e-9, 1e-5
 
 
 @jit
@@ -1124,7 +1130,7 @@ def _lu_solve(A: FloatArray, B: FloatArray) -> bool:
 def _warm_arguments_fit(u: FloatArray, C: FloatArray, C_root_g: FloatArray, C0: FloatArray) -> bool:
     """Return whether ``u`` is finite, ``C`` a rotation and the guess's root this beam's.
 
-    The checks of ``solve_tip_pose``'s arguments (``|C^T C - I| <= 1e-9 + 1e-5 I``, as
+    The checks of ``solve_tip_pose``'s arguments (:data:`ROTATION_TOL`, as
     ``arguments.rotation_matrix``) and of its ``rotated`` guess; where one fails the
     general path raises its message or turns the guess.
     """
@@ -1136,9 +1142,9 @@ def _warm_arguments_fit(u: FloatArray, C: FloatArray, C_root_g: FloatArray, C0: 
                 return False
             d = C[0, p] * C[0, q] + C[1, p] * C[1, q] + C[2, p] * C[2, q]
             if p == q:
-                if not abs(d - 1.0) <= 1e-9 + 1e-5:
+                if not abs(d - 1.0) <= ROTATION_TOL + ROTATION_TOL_DIAGONAL:
                     return False
-            elif not abs(d) <= 1e-9:
+            elif not abs(d) <= ROTATION_TOL:
                 return False
     return True
 
