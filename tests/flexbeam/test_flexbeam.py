@@ -550,11 +550,15 @@ def test_warm_pose_in_tension_is_newton_from_the_neighbour(
 
 
 def test_pose_solution_arrays_are_frozen_copies() -> None:
+    # warm solves from guesses with their stiffness: the compiled path (kernel.warm_pose),
+    # whose fields are views of its output buffers
     base = solve_tip_loads(PROPS_3D, F_3D, M_3D)
     first = solve_tip_pose(PROPS_3D, *scaled_pose(base, 1e-3), guess=base)
     second = solve_tip_pose(PROPS_3D, *scaled_pose(base, 2e-3), guess=first)
+    names = ("tip_force", "tip_moment", "tip_rotation", "positions", "rotations")
+    names += ("internal_moments", "stiffness")
     for sol in (first, second):
-        for name in ("tip_force", "tip_moment", "positions", "rotations", "internal_moments"):
+        for name in names:
             a = getattr(sol, name)
             with pytest.raises(ValueError, match="read-only"):
                 a.flat[0] = 0.0

@@ -109,19 +109,6 @@ def test_compiled_warm_pose_equals_the_python_path(
     assert fast.steps == ref.steps
 
 
-def test_compiled_warm_pose_solution_is_frozen() -> None:
-    base = solve_tip_loads(PROPS_3D, F_3D, M_3D)
-    first = solve_tip_pose(PROPS_3D, *scaled_pose(base, 1e-3), guess=base)
-    second = solve_tip_pose(PROPS_3D, *scaled_pose(base, 2e-3), guess=first)
-    for sol in (first, second):
-        for name in ("tip_force", "tip_moment", "tip_rotation", "positions", "stiffness"):
-            a = getattr(sol, name)
-            with pytest.raises(ValueError, match="read-only"):
-                a.flat[0] = 0.0
-            assert a.base is None or not a.base.flags.writeable
-    assert not np.shares_memory(first.positions, second.positions)
-
-
 def test_compiled_warm_pose_leaves_the_arguments_alone() -> None:
     base = solve_tip_loads(PROPS_3D, F_3D, M_3D)
     u, C = scaled_pose(base, 1e-3)
